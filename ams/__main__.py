@@ -1,0 +1,64 @@
+"""Command line: ``python -m ams scorecard [--json] [--recompute]`` and
+``python -m ams reproduce [module ...]``."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+import time
+
+from . import scorecard as sc
+from .cache import RESULTS
+
+
+def _reproduce(names: list[str]) -> None:
+    """Recompute the results of the given ``ams.results`` modules (all if none), then
+    delete cached files that no module wrote again (stale results)."""
+    modules = sc.result_modules()
+    chosen = [m for m in modules if not names or m.rsplit(".", 1)[-1] in names]
+    if names and len(chosen) != len(names):
+        known = [m.rsplit(".", 1)[-1] for m in modules]
+        raise SystemExit(f"unknown results module in {names}; known: {known}")
+    start = time.time() - 1.0
+    for name in chosen:
+        print(f"== reproduce {name}", flush=True)
+        t0 = time.perf_counter()
+        importlib.import_module(name).reproduce()
+        print(f"   done in {time.perf_counter() - t0:.1f} s", flush=True)
+    if not names and RESULTS.is_dir():
+        stale = [p for p in RESULTS.rglob("*") if p.is_file() and p.stat().st_mtime < start]
+        for path in stale:
+            path.unlink()
+        if stale:
+            print(f"removed {len(stale)} stale cached files")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``python -m ams``."""
+    parser = argparse.ArgumentParser(prog="python -m ams", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p_sc = sub.add_parser("scorecard", help="paper vs ours, from the cached results")
+    p_sc.add_argument("--json", action="store_true", help="print a JSON list of rows")
+    p_sc.add_argument("--recompute", action="store_true", help="recompute every result first")
+    p_re = sub.add_parser("reproduce", help="recompute cached results from scratch")
+    p_re.add_argument("modules", nargs="*", help="names of ams.results modules (default: all)")
+    args = parser.parse_args(argv)
+
+    if args.command == "scorecard":
+        rows = sc.scorecard(recompute=args.recompute)
+        if args.json:
+            json.dump(sc.as_dicts(rows), sys.stdout, indent=1)
+            print()
+        else:
+            print(sc.format_table(rows))
+        return 0
+    if args.command == "reproduce":
+        _reproduce(args.modules)
+        return 0
+    return 2  # pragma: no cover
+
+
+if __name__ == "__main__":
+    sys.exit(main())

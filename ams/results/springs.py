@@ -1,0 +1,70 @@
+"""Results of the spring-model chapter (Sec. 2, 3.1, 4.2, 5.3): cheap closed forms,
+computed on the fly (nothing here needs the cache)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import springs
+
+#: Optimised sinusoidal spring of Sec. 3.3, used to check the Eq. 6 law on its own.
+PAPER_SINE_AMPLITUDE = 18.7  # N m
+PAPER_SINE_ORDER = 2
+#: Speed the paper uses to size the setting time (Sec. 5.3), RPM.
+SETTING_RPM = 500.0
+
+
+def inertia_readings(amplitude: float = PAPER_SINE_AMPLITUDE, order: int = PAPER_SINE_ORDER
+                     ) -> dict[str, dict[str, float]]:
+    """Eq. 6 under each reading of ``E_magnet``: energy in J and inertia in kg m^2."""
+    return {
+        reading: {
+            "energy": float(springs.magnet_energy(amplitude, order, reading)),
+            "inertia": float(springs.rotor_inertia(amplitude, order, reading)),
+        }
+        for reading in springs.MAGNET_ENERGY_READINGS
+    }
+
+
+def prototype_settings() -> dict[str, dict[str, float]]:
+    """Peak torque (N m) and pre-set energy (J) of the prototype (Eq. 13) in its
+    maximal setting phi = (0, 0) and minimal setting phi = (0, pi/2) (Figure 12)."""
+    out = {}
+    for name, (p1, p2) in {"max": (0.0, 0.0), "min": (0.0, np.pi / 2)}.items():
+        theta = np.linspace(0.0, 2 * np.pi, 7201)
+        torque = springs.prototype_torque(theta, p1, p2)
+        out[name] = {
+            "peak": float(np.max(np.abs(torque))),
+            "preset_energy": springs.preset_energy(springs.prototype_harmonics(p1, p2)),
+        }
+    return out
+
+
+def single_unit_preset_energy() -> float:
+    """Pre-set energy in J of moving one prototype unit alone (Sec. 5.3's 50 % case)."""
+    unit = springs.FourierSpring((2, 4), springs.PROTOTYPE_AMPLITUDES, (0.0, 0.0))
+    return springs.preset_energy(unit)
+
+
+def setting_time(periods: float, rpm: float = SETTING_RPM) -> float:
+    """Time in s to set the spring, ``periods`` times the period of the motion at
+    ``rpm`` (Sec. 5.3: 2-4 periods)."""
+    return periods * 60.0 / rpm
+
+
+def scorecard_values(recompute: bool = False) -> dict[str, float]:
+    """Our values for the scorecard rows of this chapter."""
+    settings = prototype_settings()
+    return {
+        "eq6.rotor_inertia": float(
+            springs.rotor_inertia(PAPER_SINE_AMPLITUDE, PAPER_SINE_ORDER)
+        ),
+        "prototype.min_setting_peak": settings["min"]["peak"],
+        "preset.energy": settings["max"]["preset_energy"],
+        "preset.setting_time_low": setting_time(2),
+        "preset.setting_time_high": setting_time(4),
+    }
+
+
+def reproduce() -> None:
+    """Nothing to recompute: every value of this chapter is a closed form."""

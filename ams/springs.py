@@ -1,0 +1,367 @@
+"""Magnetic spring models (Sec. 2.1-2.2, 3.1, 4.2 and 5.3 of the paper).
+
+Every torque here is the torque the spring exerts on its shaft, in N m, as a
+function of the shaft angle theta in rad. The potential energy U(theta), in J,
+satisfies ``T = -dU/dtheta`` and is zero at the deepest stable equilibrium.
+
+Phase convention: a unit of order n with phase phi gives
+``T = A sin(n (theta + phi))`` (phase in mechanical radians, as in Eq. 4 and
+Eq. 13). The paper's Eq. 1 prints ``A sin(n theta + phi)``; the two differ only
+by the factor n on the phase, and ``electrical_phase`` converts.
+
+All torque and energy functions accept numpy arrays *or* CasADi symbols for
+theta and the phases (and for the amplitudes where noted), so that the optimal
+control problem reuses the same definitions. Parameter checks run on numeric
+inputs only.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import backend as bk
+from .params import Magnet, default_setup
+
+#: Amplitudes of the prototype's 2nd- and 4th-order terms, N m (Eq. 13).
+PROTOTYPE_AMPLITUDES = (8.8, 1.8)
+#: Pole-pair number of each prototype unit (Sec. 4.2).
+PROTOTYPE_NPP = 2
+
+
+# --------------------------------------------------------------------------- checks
+def _numeric(x: Any) -> bool:
+    return not bk.is_symbolic(x)
+
+
+def check_amplitude(value: Any, name: str = "amplitude") -> None:
+    """Raise ``ValueError`` if a numeric amplitude (N m) is negative or not finite."""
+    if _numeric(value):
+        arr = np.asarray(value, dtype=float)
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name} must be finite, got {value!r}")
+        if np.any(arr < 0):
+            raise ValueError(f"{name} must be non-negative (N m), got {value!r}")
+
+
+def check_order(order: Any, name: str = "order") -> int:
+    """Return ``order`` as a positive int; raise ``ValueError`` otherwise."""
+    if isinstance(order, bool) or not isinstance(order, int | np.integer | float | np.floating):
+        raise ValueError(f"{name} must be a positive integer, got {order!r}")
+    if not math.isfinite(order) or order != int(order) or int(order) < 1:
+        raise ValueError(f"{name} must be a positive integer, got {order!r}")
+    return int(order)
+
+
+def _check_finite(value: Any, name: str) -> None:
+    if _numeric(value) and not np.all(np.isfinite(np.asarray(value, dtype=float))):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+
+
+def electrical_phase(phase: float, order: int) -> float:
+    """Convert a mechanical phase phi (rad) of ``sin(n(theta+phi))`` to the
+    electrical phase n*phi of the paper's printed Eq. 1, ``sin(n theta + phi_e)``."""
+    return check_order(order) * phase
+
+
+# ------------------------------------------------------------------ sinusoidal unit
+def sine_unit_torque(theta: Any, amplitude: Any, order: int, phase: Any = 0.0) -> Any:
+    """Torque of one sinusoidal unit, ``A sin(n (theta + phi))`` in N m (Eq. 1).
+
+    theta, phase in rad; amplitude A >= 0 in N m; order n a positive integer.
+    The unstable equilibria sit where ``n(theta+phi) = 2 pi k`` and the stable ones
+    half a period further (Fig. 1).
+    """
+    check_amplitude(amplitude)
+    n = check_order(order)
+    _check_finite(phase, "phase")
+    return amplitude * bk.sin(n * (theta + phase))
+
+
+def sine_unit_energy(theta: Any, amplitude: Any, order: int, phase: Any = 0.0) -> Any:
+    """Potential energy of one unit in J, zero at its stable equilibria (Eq. 1).
+
+    ``U = (A/n) (1 + cos(n (theta + phi)))``, so ``-dU/dtheta`` is the unit's torque;
+    U runs from 0 (stable) to ``2A/n`` (unstable).
+    """
+    check_amplitude(amplitude)
+    n = check_order(order)
+    return amplitude / n * (1 + bk.cos(n * (theta + phase)))
+
+
+def energy_barrier(amplitude: Any, order: int) -> Any:
+    """Work in J to move a unit from a stable to an unstable equilibrium: ``2A/n``.
+
+    This is the energy the magnets of the unit exchange over one stroke (Sec. 3.1,
+    Sec. 5.3).
+    """
+    check_amplitude(amplitude)
+    return 2 * amplitude / check_order(order)
+
+
+# ---------------------------------------------------------- sum of two sines (Eq. 2-3)
+def sum_of_sines(a: Any, theta_a: Any, b: Any, theta_b: Any) -> tuple[Any, Any]:
+    """Amplitude c and phase phi with ``a sin(x+theta_a) + b sin(x+theta_b) = c sin(x+phi)``.
+
+    Eq. 3: ``c^2 = a^2 + b^2 + 2ab cos(theta_a - theta_b)`` and
+    ``tan phi = (a sin theta_a + b sin theta_b)/(a cos theta_a + b cos theta_b)``;
+    the quadrant of phi comes from ``atan2``. Amplitudes in any unit, angles in rad.
+    """
+    check_amplitude(a, "a")
+    check_amplitude(b, "b")
+    c = bk.sqrt(a**2 + b**2 + 2 * a * b * bk.cos(theta_a - theta_b))
+    phi = bk.atan2(
+        a * bk.sin(theta_a) + b * bk.sin(theta_b), a * bk.cos(theta_a) + b * bk.cos(theta_b)
+    )
+    return c, phi
+
+
+# ------------------------------------------------------------ adaptive spring (Eq. 4)
+def adaptive_spring_torque(theta: Any, amplitude: Any, npp: int, phi1: Any, phi2: Any) -> Any:
+    """Torque in N m of two equal units with phases phi1, phi2 (rad), Eq. 4 (sum form).
+
+    ``T = A sin(Npp (theta + phi1)) + A sin(Npp (theta + phi2))``.
+    """
+    return sine_unit_torque(theta, amplitude, npp, phi1) + sine_unit_torque(
+        theta, amplitude, npp, phi2
+    )
+
+
+def adaptive_signed_amplitude(amplitude: Any, npp: int, phi1: Any, phi2: Any) -> Any:
+    """Signed resultant amplitude ``2A cos(Npp (phi2 - phi1)/2)`` in N m (Eq. 4).
+
+    With it, ``T = c_s sin(Npp (theta + (phi1+phi2)/2))`` holds for *all* phases;
+    it is smooth in the phases, which suits the optimiser.
+    """
+    check_amplitude(amplitude)
+    n = check_order(npp, "npp")
+    return 2 * amplitude * bk.cos(n * (phi2 - phi1) / 2)
+
+
+def adaptive_amplitude_phase(amplitude: Any, npp: int, phi1: Any, phi2: Any) -> tuple[Any, Any]:
+    """Resultant amplitude c >= 0 (N m) and phase psi (rad) of the adaptive spring (Eq. 4).
+
+    ``c = sqrt(2 A^2 (1 + cos(Npp (phi2 - phi1))))``, as in the paper, with the factor
+    Npp on the phase difference (without it the paper's own minimal setting
+    ``phi = (0, pi/2)``, Npp = 2, would not cancel). The paper's phase
+    ``(phi1+phi2)/2`` holds while ``cos(Npp (phi2-phi1)/2) >= 0``; otherwise the
+    resultant is flipped, which this function folds into ``psi`` (adding pi/Npp),
+    so that ``T = c sin(Npp (theta + psi))`` always.
+    """
+    n = check_order(npp, "npp")
+    signed = adaptive_signed_amplitude(amplitude, n, phi1, phi2)
+    c = bk.sqrt(2 * amplitude**2 * (1 + bk.cos(n * (phi2 - phi1))))
+    mean = (phi1 + phi2) / 2
+    if bk.is_symbolic(signed):
+        import casadi as ca
+
+        psi = mean + ca.if_else(signed < 0, np.pi / n, 0.0)
+    else:
+        psi = mean + np.where(np.asarray(signed) < 0, np.pi / n, 0.0)
+        if np.ndim(psi) == 0:
+            psi = float(psi)
+    return c, psi
+
+
+def adaptive_phases(
+    resultant: float, phase: float, amplitude: float, npp: int
+) -> tuple[float, float]:
+    """Inverse of Eq. 4: unit phases (phi1, phi2) in rad for a wanted resultant.
+
+    Given the wanted amplitude ``resultant`` (N m, ``0 <= c <= 2A``) and phase psi
+    (rad) of ``c sin(Npp (theta + psi))``, return ``phi1 = psi - d/2``,
+    ``phi2 = psi + d/2`` with ``d = (2/Npp) arccos(c / 2A)`` in ``[0, pi/Npp]``.
+    Raises ``ValueError`` if ``c > 2A`` (unreachable) or an input is invalid.
+    """
+    check_amplitude(amplitude)
+    check_amplitude(resultant, "resultant")
+    n = check_order(npp, "npp")
+    _check_finite(phase, "phase")
+    if resultant > 2 * amplitude * (1 + 1e-12):
+        raise ValueError(
+            f"resultant amplitude {resultant} N m is unreachable: two units of "
+            f"amplitude {amplitude} N m reach at most {2 * amplitude} N m"
+        )
+    ratio = min(resultant / (2 * amplitude), 1.0) if amplitude > 0 else 1.0
+    d = 2 / n * math.acos(ratio)
+    return phase - d / 2, phase + d / 2
+
+
+# ------------------------------------------------------------ prototype (Eq. 13)
+def prototype_torque(
+    theta: Any,
+    phi1: Any,
+    phi2: Any,
+    amplitudes: tuple[float, float] = PROTOTYPE_AMPLITUDES,
+    npp: int = PROTOTYPE_NPP,
+) -> Any:
+    """Torque in N m of the prototype spring with unit phases phi1, phi2 (rad), Eq. 13.
+
+    ``T = sum_j A_j [sin(j Npp (theta+phi1)) + sin(j Npp (theta+phi2))]`` with
+    ``A = (8.8, 1.8)`` N m for the 2nd and the parasitic 4th order (Npp = 2). The
+    4th order comes from magnets sunk in the back iron and cannot be steered away.
+    """
+    n = check_order(npp, "npp")
+    total = 0
+    for j, a in enumerate(amplitudes, start=1):
+        total = total + adaptive_spring_torque(theta, a, j * n, phi1, phi2)
+    return total
+
+
+def prototype_harmonics(
+    phi1: float,
+    phi2: float,
+    amplitudes: tuple[float, float] = PROTOTYPE_AMPLITUDES,
+    npp: int = PROTOTYPE_NPP,
+) -> FourierSpring:
+    """The prototype at (phi1, phi2) written as a Fourier spring of orders Npp and 2 Npp.
+
+    Each order's resultant follows Eq. 4 with that order; amplitudes in N m, phases
+    in rad (mechanical).
+    """
+    n = check_order(npp, "npp")
+    orders, amps, phases = [], [], []
+    for j, a in enumerate(amplitudes, start=1):
+        c, psi = adaptive_amplitude_phase(a, j * n, phi1, phi2)
+        orders.append(j * n)
+        amps.append(float(c))
+        phases.append(float(psi))
+    return FourierSpring(tuple(orders), tuple(amps), tuple(phases))
+
+
+def prototype_reachable(
+    difference: Any,
+    amplitudes: tuple[float, float] = PROTOTYPE_AMPLITUDES,
+    npp: int = PROTOTYPE_NPP,
+) -> dict[str, np.ndarray]:
+    """Reachable set of the prototype over the phase difference d = phi2 - phi1 (rad).
+
+    Returns arrays (N m) of the main-order amplitude ``2 A_1 |cos(Npp d/2)|``, the
+    parasitic amplitude ``2 A_2 |cos(Npp d)|`` that comes with it, and the peak
+    torque over a revolution (sampled on 721 angles). Only the main order can be
+    steered: the 4th order is phase locked to it.
+    """
+    d = np.atleast_1d(np.asarray(difference, dtype=float))
+    theta = np.linspace(0, 2 * np.pi, 721)
+    torque = prototype_torque(theta[None, :], 0.0, d[:, None], amplitudes, npp)
+    return {
+        "difference": d,
+        "main": np.abs(adaptive_signed_amplitude(amplitudes[0], npp, 0.0, d)),
+        "parasitic": np.abs(adaptive_signed_amplitude(amplitudes[1], 2 * npp, 0.0, d)),
+        "peak": np.max(np.abs(torque), axis=1),
+    }
+
+
+def prototype_phases(
+    resultant: float,
+    phase: float,
+    amplitudes: tuple[float, float] = PROTOTYPE_AMPLITUDES,
+    npp: int = PROTOTYPE_NPP,
+) -> tuple[float, float]:
+    """Unit phases (rad) that give the prototype a main-order resultant ``c`` (N m)
+    at phase psi (rad); the parasitic 4th order then follows (see
+    ``prototype_harmonics``). Raises ``ValueError`` if ``c > 2 A_1``."""
+    return adaptive_phases(resultant, phase, amplitudes[0], npp)
+
+
+# --------------------------------------------------------------- Fourier spring
+@dataclass(frozen=True)
+class FourierSpring:
+    """A spring built from sinusoidal units: ``T = sum_k A_k sin(n_k (theta + phi_k))``.
+
+    orders: positive integers; amplitudes: N m, >= 0; phases: rad (mechanical).
+    """
+
+    orders: tuple[int, ...]
+    amplitudes: tuple[float, ...]
+    phases: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if not (len(self.orders) == len(self.amplitudes) == len(self.phases)):
+            raise ValueError("orders, amplitudes and phases must have the same length")
+        for n in self.orders:
+            check_order(n, "orders")
+        check_amplitude(np.asarray(self.amplitudes, dtype=float), "amplitudes")
+        _check_finite(np.asarray(self.phases, dtype=float), "phases")
+
+
+def fourier_spring_torque(theta: Any, spring: FourierSpring) -> Any:
+    """Torque in N m of a Fourier spring at shaft angle theta (rad)."""
+    total = 0 * theta
+    for n, a, p in zip(spring.orders, spring.amplitudes, spring.phases, strict=True):
+        total = total + sine_unit_torque(theta, a, n, p)
+    return total
+
+
+def fourier_spring_energy(theta: Any, spring: FourierSpring) -> Any:
+    """Potential energy in J of a Fourier spring, ``U(theta) = -int T dtheta``,
+    with the constant chosen so that each unit's term is zero at its own stable
+    equilibrium (so U >= 0; its minimum is 0 only if the units share one)."""
+    total = 0 * theta
+    for n, a, p in zip(spring.orders, spring.amplitudes, spring.phases, strict=True):
+        total = total + sine_unit_energy(theta, a, n, p)
+    return total
+
+
+def preset_energy(spring: FourierSpring, samples: int = 4096) -> float:
+    """Minimum pre-set energy in J (Sec. 5.3): the work to move the spring from its
+    deepest stable equilibrium over its highest barrier, ``max U - min U`` over a
+    revolution (sampled on ``samples`` angles)."""
+    theta = np.linspace(0, 2 * np.pi, samples, endpoint=False)
+    u = fourier_spring_energy(theta, spring)
+    return float(np.max(u) - np.min(u))
+
+
+# ------------------------------------------------------ inertia scaling law (Eq. 6)
+#: Readings of the paper's flattened ``E_magnet`` (Sec. 3.1), in J, for amplitude A
+#: (N m) and order n. "A/n" is the amplitude of the unit's potential; "2A/n" its
+#: stable-to-unstable barrier; "2nA" the text as printed.
+MAGNET_ENERGY_READINGS = {
+    "A/n": lambda a, n: a / n,
+    "2A/n": lambda a, n: 2 * a / n,
+    "2nA": lambda a, n: 2 * n * a,
+}
+#: The reading used by default: it reproduces the paper's 1.47e-5 kg m^2 at
+#: A = 18.7 N m, n = 2 to 3 % (the other two miss by factors of 3 and 33).
+DEFAULT_ENERGY_READING = "A/n"
+
+
+def magnet_energy(amplitude: Any, order: int, reading: str = DEFAULT_ENERGY_READING) -> Any:
+    """``E_magnet`` in J of a unit of amplitude A (N m) and order n, Eq. 6."""
+    check_amplitude(amplitude)
+    n = check_order(order)
+    if reading not in MAGNET_ENERGY_READINGS:
+        raise ValueError(
+            f"reading must be one of {sorted(MAGNET_ENERGY_READINGS)}, got {reading!r}"
+        )
+    return MAGNET_ENERGY_READINGS[reading](amplitude, n)
+
+
+def rotor_inertia_from_energy(energy: Any, magnet: Magnet | None = None) -> Any:
+    """Spring-rotor inertia in kg m^2 from the magnet energy ``E`` in J (Eq. 6a-e).
+
+    ``m_magnet = rho E / (eta E_rho)``, ``V_rotor = (1.9/2) m_magnet / rho``,
+    ``m_rotor = rho V_rotor``, ``r_rotor = (V_rotor / (3 pi))^(1/3)``,
+    ``J_rotor = m_rotor r_rotor^2 / 2`` (a cylinder of length 3 r). Works on CasADi
+    symbols, so the OCP can carry the inertia of a spring it is sizing.
+    """
+    check_amplitude(energy, "energy")
+    m = magnet if magnet is not None else default_setup().magnet
+    m_magnet = m.density * energy / (m.utilisation * m.energy_density)
+    v_rotor = 1.9 / 2 * m_magnet / m.density
+    m_rotor = m.density * v_rotor
+    r_rotor = (v_rotor / (3 * np.pi)) ** (1 / 3)
+    return 0.5 * m_rotor * r_rotor**2
+
+
+def rotor_inertia(
+    amplitude: Any,
+    order: int,
+    reading: str = DEFAULT_ENERGY_READING,
+    magnet: Magnet | None = None,
+) -> Any:
+    """Spring-rotor inertia in kg m^2 of a unit of amplitude A (N m), order n (Eq. 6)."""
+    return rotor_inertia_from_energy(magnet_energy(amplitude, order, reading), magnet)

@@ -1,0 +1,40 @@
+title: "ams: adaptive magnetic springs, reproduced"
+author: the ams developers
+copyright: "2026"
+only_build_toc_files: true
+exclude_patterns: [_build, "**.ipynb_checkpoints", README.md]
+
+execute:
+  execute_notebooks: cache     # re-execute a chapter only when its source changed
+  timeout: 600
+  allow_errors: false
+
+bibtex_bibfiles:
+  - references.bib
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+  use_edit_page_button: false
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  colab_url: ""
+  thebe: false
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+
+sphinx:
+  config:
+    nb_execution_raise_on_error: true
+    nb_merge_streams: true
+    html_static_path: ["_static"]
+    mathjax_path: mathjax/tex-chtml.js
+    html_show_copyright: false
+    suppress_warnings: ["mystnb.unknown_mime_type"]
