@@ -149,14 +149,14 @@ def decompose(
     scale = TWO_PI / period
     design = basis(scale * th, max_order)
     root_w = np.sqrt(weights)
-    weighted = design * root_w[:, None]
-    singular = np.linalg.svd(weighted, compute_uv=False)
+    q, r = np.linalg.qr(design * root_w[:, None])
+    singular = np.linalg.svd(r, compute_uv=False)  # same as those of the weighted design
     if singular[-1] < 1e-8 * singular[0]:
         raise ValueError(
             f"these samples do not resolve order {max_order} (the least-squares problem "
             f"is singular); give more samples or a lower order (at most {k_max} is safe)"
         )
-    coef, *_ = np.linalg.lstsq(weighted, values * root_w, rcond=None)
+    coef = np.linalg.solve(r, q.T @ (values * root_w))
     a, b = coef[1::2], coef[2::2]
     orders = np.arange(1, max_order + 1)
     amplitudes = np.hypot(a, b)
