@@ -128,7 +128,7 @@ def decompose(
     otherwise. ``max_order`` defaults to the highest order the largest gap
     safely resolves (``max_resolvable_order``); a higher one is accepted while the
     least-squares problem stays well conditioned.
-    A mean larger than ``warn_mean`` times the peak |torque| triggers a
+    A mean larger than ``warn_mean`` times the peak absolute torque triggers a
     ``MeanTorqueWarning``: it is kept in the result, since no spring delivers it.
     Raises ``ValueError`` for empty, non-finite or non-periodic samples, or an order
     the samples cannot resolve.

@@ -31,7 +31,12 @@ parse:
     - colon_fence
 
 sphinx:
+  extra_extensions:
+    - sphinx.ext.autodoc
   config:
+    autodoc_typehints: none
+    autodoc_member_order: bysource
+    add_module_names: false
     nb_execution_raise_on_error: true
     nb_merge_streams: true
     html_static_path: ["_static"]

@@ -3,3 +3,4 @@ root: intro
 chapters:
   - file: springs
   - file: fourier
+  - file: api
