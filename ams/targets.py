@@ -53,3 +53,26 @@ def slider_crank_inertial_torque(theta, crank: float, rod: float, mass: float,
     slider_crank_position(0.0, crank, rod)  # validates the lengths
     dx, ddx = _slider_crank_derivatives(theta, crank, rod)
     return mass * dx * ddx * speed**2
+
+
+def fourbar_load_torque(theta, speed: float, setup=None, branch: int = 1,
+                        damping: bool = True) -> np.ndarray:
+    """Crank torque in N m that the rocker load of the paper's four-bar (Table 1)
+    demands at constant crank speed omega (rad/s), at crank angle theta (rad from
+    the ground line, ``ams.linkage``).
+
+    With transmission ratio ``r = dpsi/dtheta``, the load's kinetic energy is
+    ``J_l r^2 omega^2 / 2`` and its viscous loss ``c_l r^2 omega`` (as crank torque),
+    so the crank supplies ``J_l r r' omega^2 + c_l r^2 omega``. The first term is what
+    a spring can take over; the second, if ``damping``, has a mean no spring delivers.
+    """
+    from .linkage import check_crank_rocker, kinematics
+    from .params import default_setup
+
+    setup = setup if setup is not None else default_setup()
+    check_crank_rocker(setup.linkage)
+    k = kinematics(np.asarray(theta, dtype=float), setup.linkage, branch)
+    torque = setup.load.inertia * k.ratio * k.ratio_slope * speed**2
+    if damping:
+        torque = torque + setup.load.damping * k.ratio**2 * speed
+    return torque

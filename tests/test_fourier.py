@@ -117,3 +117,25 @@ def test_clustered_samples_cannot_resolve_high_order():
     th = np.linspace(0, 0.5, 40)  # all samples within a quarter turn
     with pytest.raises(ValueError, match="do not resolve"):
         fourier.decompose(th, np.sin(th), max_order=10)
+
+
+def test_fourbar_target_is_the_derivative_of_load_kinetic_energy():
+    from ams.linkage import kinematics
+    from ams.params import default_setup
+
+    setup = default_setup()
+    th = np.linspace(0, 2 * np.pi, 360, endpoint=False)
+    omega = 40.0
+
+    def kinetic(t):
+        return 0.5 * setup.load.inertia * (kinematics(t, setup.linkage).ratio * omega) ** 2
+
+    h = 1e-5
+    torque = targets.fourbar_load_torque(th, omega, damping=False)
+    assert np.allclose((kinetic(th + h) - kinetic(th - h)) / (2 * h), torque, atol=1e-7)
+    dec = fourier.decompose(th, torque, max_order=30)
+    assert abs(dec.mean) < 1e-10  # a conservative load torque has no mean
+    with pytest.warns(fourier.MeanTorqueWarning):
+        with_loss = fourier.decompose(th, targets.fourbar_load_torque(th, omega), max_order=30)
+    r2 = kinematics(th, setup.linkage).ratio ** 2
+    assert with_loss.mean == pytest.approx(setup.load.damping * omega * np.mean(r2), rel=1e-9)

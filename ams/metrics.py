@@ -1,0 +1,78 @@
+"""Figures of merit of a drive cycle (Sec. 3.3, Table 3, Eq. 9).
+
+Torques in N m, speeds in rad/s, times in s, energies in J. The control is
+zero-order hold: ``torque[k]`` acts on ``[t_k, t_k + Ts)``, k = 0..N-1, and the
+state arrays have N + 1 samples.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+OMEGA_SAMPLES = ("left", "mean")
+
+
+@dataclass(frozen=True)
+class Energy:
+    """Eq. 9 energy in J and its two terms: mechanical ``Ts sum T omega`` and
+    electrical (copper) ``Ts (R/K^2) sum T^2``."""
+
+    total: float
+    mechanical: float
+    electrical: float
+
+
+def rms(torque: np.ndarray) -> float:
+    """Root mean square of the motor torque samples in N m (Table 3)."""
+    t = np.asarray(torque, dtype=float)
+    return float(np.sqrt(np.mean(t * t)))
+
+
+def peak(torque: np.ndarray) -> float:
+    """Largest absolute motor torque in N m (Table 3, "Max.")."""
+    return float(np.max(np.abs(np.asarray(torque, dtype=float))))
+
+
+def energy(torque: np.ndarray, omega: np.ndarray, sample_time: float, resistance: float,
+           torque_constant: float, omega_samples: str = "left") -> Energy:
+    """Energy consumed over the cycle in J, Eq. 9 with Ts on both terms:
+
+    ``E = Ts sum_k T_k omega_k + Ts (R / K^2) sum_k T_k^2``.
+
+    torque: (N,) N m; omega: (N+1,) or (N,) rad/s; sample_time Ts in s; resistance R
+    in ohm; torque_constant K in N m/A. ``omega_samples``: "left" uses omega_k at the
+    start of each interval (Eq. 9 as printed); "mean" uses ``(omega_k +
+    omega_{k+1})/2``, which makes the mechanical term the exact work of the
+    zero-order-hold torque on the trapezoidal trajectory.
+    """
+    t = np.asarray(torque, dtype=float)
+    w = np.asarray(omega, dtype=float)
+    if omega_samples not in OMEGA_SAMPLES:
+        raise ValueError(f"omega_samples must be one of {OMEGA_SAMPLES}, got {omega_samples!r}")
+    if omega_samples == "mean":
+        if w.size != t.size + 1:
+            raise ValueError("omega_samples='mean' needs N + 1 speed samples")
+        w = 0.5 * (w[:-1] + w[1:])
+    else:
+        w = w[: t.size]
+    if w.size != t.size:
+        raise ValueError(f"need {t.size} speed samples, got {w.size}")
+    mech = float(sample_time * np.sum(t * w))
+    elec = float(sample_time * resistance / torque_constant**2 * np.sum(t * t))
+    return Energy(total=mech + elec, mechanical=mech, electrical=elec)
+
+
+def reduction(before: float, after: float) -> float:
+    """Reduction in % from ``before`` to ``after``: ``100 (1 - after/before)``."""
+    if before == 0:
+        raise ValueError("reduction relative to zero is undefined")
+    return 100.0 * (1.0 - after / before)
+
+
+def increase(before: float, after: float) -> float:
+    """Increase in % from ``before`` to ``after``: ``100 (after/before - 1)``."""
+    if before == 0:
+        raise ValueError("increase relative to zero is undefined")
+    return 100.0 * (after / before - 1.0)

@@ -1,0 +1,63 @@
+"""Speed of the co-design OCP (issue 4): one solve at 600 RPM (N = 2100) and a
+5-start multistart in 2 processes. Prints times and their ratio to the goals
+(ratio <= 1 meets the goal). Not a test: timings depend on the machine's load."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+
+from ams import ocp
+from ams.drivetrain import SpringSpec
+
+GOAL_SOLVE = 0.7  # s, one co-design solve
+GOAL_MULTISTART = 2.5  # s, 5 starts
+
+
+def _split(stats: dict) -> tuple[float, float]:
+    evals = sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_"))
+    return evals, stats["wall"] - evals
+
+
+def main() -> None:
+    cfg = ocp.OcpConfig()
+    t0 = time.perf_counter()
+    solver = ocp.solver_for(cfg)
+    print(f"build: {time.perf_counter() - t0:.3f} s (N = {cfg.n}, {solver.layout.n_w} variables;"
+          f" C-compiled NLP functions cached in .cache/ams_jit; a new structure compiles"
+          f" in about 2 s)")
+
+    times, iters = [], []
+    for d0 in ocp.start_designs(cfg):
+        w, stats = solver.solve(cfg, ocp.inverse_dynamics_guess(cfg, d0))
+        times.append(stats["wall"])
+        iters.append(stats["iter_count"])
+        evals, rest = _split(stats)
+        print(f"  start phi0 = {d0[1]:.3f} rad: {stats['wall']:.3f} s, {stats['iter_count']} it,"
+              f" function evaluations {evals:.3f} s, IPOPT + linear solver {rest:.3f} s,"
+              f" cost {stats['cost']:.6f}")
+    med = float(np.median(times))
+    print(f"co-design solve (median of {len(times)}): {med:.3f} s, {np.median(iters):.0f} it"
+          f" -> ratio to goal {med / GOAL_SOLVE:.2f}")
+
+    none = dataclasses.replace(cfg, spring=SpringSpec("none"))
+    w, stats = solver.solve(none, ocp.inverse_dynamics_guess(none, np.zeros(2)))
+    print(f"no-spring solve (same solver, design fixed by bounds): {stats['wall']:.3f} s,"
+          f" {stats['iter_count']} it")
+
+    for label in ("cold pool", "warm pool"):
+        t0 = time.perf_counter()
+        r = ocp.solve(cfg, n_jobs=2)
+        wall = time.perf_counter() - t0
+        print(f"5-start multistart, 2 processes ({label}): {wall:.3f} s"
+              f" -> ratio to goal {wall / GOAL_MULTISTART:.2f}; best A = {r.amplitude:.3f} N m")
+    t0 = time.perf_counter()
+    ocp.solve(cfg, n_jobs=1)
+    wall = time.perf_counter() - t0
+    print(f"5-start multistart, 1 process: {wall:.3f} s -> ratio {wall / GOAL_MULTISTART:.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,213 @@
+"""Co-design OCP: small problems solved here (2 revolutions), the full-size results
+read from the cache; every optimal control is re-simulated with scipy."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from ams import drivetrain as dt
+from ams import metrics, ocp, resimulate
+from ams.drivetrain import SpringSpec
+from ams.ocp import OcpConfig, OcpSolveError
+from ams.params import default_setup
+from ams.results import fixed_spring
+
+SETUP = default_setup()
+SMALL = OcpConfig(rpm=600.0, revolutions=2.0, starts=2)
+
+
+@pytest.fixture(scope="module")
+def small_pair() -> tuple[ocp.OcpResult, ocp.OcpResult]:
+    return (ocp.solve(dataclasses.replace(SMALL, spring=SpringSpec("none"))),
+            ocp.solve(SMALL))
+
+
+def _check_constraints(r: ocp.OcpResult, tol: float = 1e-6) -> None:
+    cfg = ocp.config_from_dict(r.config)
+    assert r.torque.size == cfg.n and r.omega.size == cfg.n + 1
+    assert np.all(r.omega >= r.omega_lb - tol) and np.all(r.omega <= r.omega_ub + tol)
+    assert np.max(np.abs(r.torque)) <= cfg.torque_limit + tol
+    assert r.theta[0] == 0.0 and r.omega[0] == 0.0
+    assert abs(r.theta[-1] - 2 * np.pi * cfg.revolutions) < tol
+    # the trapezoid step holds along the solution
+    p, dconf = r.design, cfg.drivetrain()
+    x = np.vstack([r.theta, r.omega])
+    f0 = dt.reduced_rhs(x[:, :-1], r.torque, p, dconf, SETUP)
+    f1 = dt.reduced_rhs(x[:, 1:], r.torque, p, dconf, SETUP)
+    defect = np.diff(x, axis=1) - cfg.sample_time / 2 * (f0 + f1)
+    assert np.max(np.abs(defect)) < 1e-7
+
+
+def _check_resimulation(r: ocp.OcpResult, sim: resimulate.Resimulation) -> None:
+    mean_speed = ocp.config_from_dict(r.config).mean_speed
+    assert sim.torque_defect < 0.005  # < 0.5 % of the RMS torque
+    assert sim.max_bound_violation < 0.005 * mean_speed
+    assert sim.max_speed_deviation < 0.01
+    assert sim.energy_balance_error < 1e-8
+
+
+def test_small_ocp_constraints_and_resimulation(small_pair) -> None:
+    for r in small_pair:
+        assert r.status == "Solve_Succeeded"
+        _check_constraints(r)
+        _check_resimulation(r, resimulate.resimulate(r))
+
+
+def test_codesign_never_worse_than_no_spring(small_pair) -> None:
+    """No spring (A = 0) is a feasible design of the co-design problem, so the
+    co-design optimum must cost no more; the spring must do work."""
+    none, spring = small_pair
+    assert spring.cost <= none.cost * (1 + 1e-6)
+    assert spring.amplitude > 1.0
+    assert np.ptp(spring.spring_torque) > 2.0
+    assert np.all(none.spring_torque == 0.0) and none.spring_inertia == 0.0
+
+
+def test_multistart_reports_every_start(small_pair) -> None:
+    _, spring = small_pair
+    assert len(spring.starts) == SMALL.starts
+    for s in spring.starts:
+        assert {"design0", "status", "success"} <= set(s)
+    assert spring.cost == min(s["cost"] for s in spring.starts if s["success"])
+
+
+def test_mechanical_energy_equals_dissipation(small_pair) -> None:
+    """Over a rest-to-rest cycle the motor's mechanical work is the viscous loss plus
+    the spring's net energy change (Eq. 9, first term)."""
+    for r in small_pair:
+        cfg = ocp.config_from_dict(r.config)
+        dconf = cfg.drivetrain()
+        work = metrics.energy(r.torque, r.omega, cfg.sample_time, 1.0, 1.0, "mean").mechanical
+        power = dt.dissipated_power(np.vstack([r.theta, r.omega]), dconf, SETUP)
+        loss = np.sum(0.5 * (power[:-1] + power[1:])) * cfg.sample_time
+        du = (dt.spring_energy(r.theta[-1], r.design, dconf.spring)
+              - dt.spring_energy(r.theta[0], r.design, dconf.spring))
+        assert abs(work - loss - du) < 2e-3 * abs(work)
+
+
+def test_fixed_design_through_bounds_and_warm_start(small_pair) -> None:
+    _, spring = small_pair
+    fixed = dataclasses.replace(SMALL, design=(10.0, 0.2))
+    r = ocp.solve(fixed)
+    np.testing.assert_allclose(r.design, [10.0, 0.2])
+    assert len(r.starts) == 1
+    warm = ocp.solve(SMALL, warm_start=spring)
+    assert abs(warm.cost - spring.cost) < 1e-6 * spring.cost
+    assert warm.iterations < min(s["iterations"] for s in spring.starts)
+
+
+def test_solver_is_built_once_per_structure() -> None:
+    a = ocp.solver_for(SMALL)
+    b = ocp.solver_for(dataclasses.replace(SMALL, spring=SpringSpec("none"), theta_init=1.0,
+                                           alpha=0.0, design=None))
+    assert a is b
+    other = dataclasses.replace(SMALL, spring=SpringSpec("prototype"))
+    with pytest.raises(ValueError, match="does not match"):
+        a.solve(other, ocp.inverse_dynamics_guess(other, np.zeros(2)))
+
+
+@pytest.mark.parametrize("spec", [SpringSpec("adaptive", 2, unit_amplitude=10.0),
+                                  SpringSpec("prototype")])
+def test_two_unit_springs(spec: SpringSpec) -> None:
+    r = ocp.solve(dataclasses.replace(SMALL, spring=spec))
+    _check_constraints(r)
+    unit = spec.unit_amplitude if spec.kind == "adaptive" else 8.8
+    assert 0.0 <= r.amplitude <= 2 * unit + 1e-9
+    assert r.spring_inertia == SETUP.spring.prototype_rotor_inertia
+
+
+def test_infeasible_problem_raises_with_ipopt_status() -> None:
+    with pytest.raises(OcpSolveError) as info:
+        ocp.solve(dataclasses.replace(SMALL, torque_limit=0.5, spring=SpringSpec("none")))
+    assert info.value.status and info.value.status != "Solve_Succeeded"
+    assert info.value.status in str(info.value)
+
+
+def test_bad_inputs_raise() -> None:
+    with pytest.raises(ValueError, match="ramp"):
+        ocp.SpeedBounds(ramp="linear")
+    with pytest.raises(ValueError, match="rpm"):
+        OcpConfig(rpm=0.0)
+    with pytest.raises(ValueError, match="alpha"):
+        OcpConfig(alpha=-1.0)
+
+
+def test_speed_bounds_shape() -> None:
+    cfg = OcpConfig()
+    assert cfg.n == 2100  # the paper's horizon at 600 RPM
+    lb, ub = ocp.speed_bounds(cfg)
+    w = cfg.mean_speed
+    assert lb[0] == ub[0] == 0.0 and ub[-1] == 0.0
+    mid = cfg.n // 2
+    assert np.isclose(ub[mid], 1.1 * w) and np.isclose(lb[mid], 0.9 * w)
+    ramp = int(round(np.pi / w / cfg.sample_time))  # half a period at the mean speed
+    assert np.isclose(ub[ramp], 1.1 * w) and ub[ramp - 1] < 1.1 * w
+    assert np.all(lb[:ramp] == 0.0)
+    assert OcpConfig(rpm=400.0).n == 3150
+
+
+def test_metrics() -> None:
+    t = np.array([1.0, -1.0, 2.0, -2.0])
+    assert metrics.rms(t) == pytest.approx(np.sqrt(2.5))
+    assert metrics.peak(t) == 2.0
+    e = metrics.energy(np.full(4, 2.0), np.full(5, 10.0), 0.5, 0.94, 1.19)
+    assert e.mechanical == pytest.approx(40.0)
+    assert e.electrical == pytest.approx(0.5 * 0.94 / 1.19**2 * 16.0)
+    assert e.total == pytest.approx(e.mechanical + e.electrical)
+    assert metrics.reduction(10.0, 4.0) == pytest.approx(60.0)
+    assert metrics.increase(2.0, 5.0) == pytest.approx(150.0)
+    with pytest.raises(ValueError):
+        metrics.energy(t, np.ones(2), 0.5, 1.0, 1.0)
+
+
+def test_full_size_results_from_cache() -> None:
+    """The paper-size results (N = 2100 and 3150) hold their constraints and agree
+    with an independent re-simulation."""
+    results = [*fixed_spring.table3(), *fixed_spring.rpm400()]
+    for r in results:
+        _check_constraints(r)
+        _check_resimulation(r, fixed_spring.resimulation(r))
+
+
+@pytest.mark.parametrize("compile_c", [False, True])
+def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool) -> None:
+    """The scattered per-stage gradient, Jacobian and Hessian equal CasADi's AD of
+    the assembled NLP (which checks the index bookkeeping and the summation of
+    entries shared by several stages)."""
+    import casadi as ca
+
+    from ams import stagewise
+
+    n = 12
+    layout = ocp._Layout(n)
+    cfg = dataclasses.replace(SMALL, intervals=n)
+    dconf = dataclasses.replace(cfg.drivetrain(), theta_init=0.0)
+    stage = ocp._stage_function(dconf, SETUP, cfg.sample_time)
+    data = (np.arange(n) >= 1).astype(float)[None, :]
+    nlp = stagewise.build(stage, layout.stage_index(), layout.n_w, data, 2, compile=compile_c)
+    sym = stagewise.build(stage, layout.stage_index(), layout.n_w, data, 2, compile=False)
+    w, par = sym.nlp["x"], sym.nlp["p"]
+    lam_f, lam_g = ca.MX.sym("lf"), ca.MX.sym("lg", sym.n_g)
+    lag = lam_f * sym.nlp["f"] + ca.dot(lam_g, sym.nlp["g"])
+    ref = ca.Function("ref", [w, par, lam_f, lam_g],
+                      [ca.gradient(sym.nlp["f"], w), ca.jacobian(sym.nlp["g"], w),
+                       ca.triu(ca.hessian(lag, w)[0]), sym.nlp["f"], sym.nlp["g"]])
+    fg = ca.Function("fg", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"], nlp.nlp["g"]])
+    rng = np.random.default_rng(1)
+    wv = rng.normal(size=layout.n_w)
+    wv[:2] = (12.0, 0.3)
+    pv, lf, lg = np.array([3.3, 1e-3]), 0.7, rng.normal(size=nlp.n_g)
+    grad_ref, jac_ref, hess_ref, f_ref, g_ref = (np.asarray(ca.densify(m))
+                                                 for m in ref(wv, pv, lf, lg))
+    f_val, g_val = fg(wv, pv)
+    np.testing.assert_allclose(float(f_val), f_ref.item(), rtol=1e-12)
+    np.testing.assert_allclose(np.asarray(g_val).ravel(), g_ref.ravel(), rtol=1e-12, atol=1e-12)
+    grad = np.asarray(nlp.grad_f(wv, pv)[1]).ravel()
+    jac = np.asarray(ca.densify(nlp.jac_g(wv, pv)[1]))
+    hess = np.asarray(ca.densify(nlp.hess_lag(wv, pv, lf, lg)))
+    np.testing.assert_allclose(grad, grad_ref.ravel(), rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(jac, jac_ref, rtol=1e-10, atol=1e-9)
+    np.testing.assert_allclose(hess, hess_ref, rtol=1e-9, atol=1e-8)
