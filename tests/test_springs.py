@@ -63,8 +63,9 @@ def test_minimal_setting_cancels_only_with_npp_in_eq4():
 @given(amp=amps, n=orders, phi=angles, a=angles, b=angles)
 def test_unit_energy_is_integral_of_torque(amp, n, phi, a, b):
     """U(a) - U(b) = int_a^b T dtheta (T = -dU/dtheta)."""
-    work, _ = quad(lambda t: springs.sine_unit_torque(t, amp, n, phi), a, b, epsabs=1e-12,
-                   limit=200)
+    nodes, weights = np.polynomial.legendre.leggauss(400)  # exact here to round-off
+    t = 0.5 * (b - a) * nodes + 0.5 * (a + b)
+    work = 0.5 * (b - a) * np.sum(weights * springs.sine_unit_torque(t, amp, n, phi))
     du = springs.sine_unit_energy(a, amp, n, phi) - springs.sine_unit_energy(b, amp, n, phi)
     assert du == pytest.approx(work, abs=1e-8 * max(1.0, amp))
 
