@@ -15,7 +15,8 @@ from .cache import RESULTS
 
 def _reproduce(names: list[str]) -> None:
     """Recompute the results of the given ``ams.results`` modules (all if none), then
-    delete cached files that no module wrote again (stale results)."""
+    delete the cached files that this run did not write again in the result folders it
+    wrote to (stale results)."""
     modules = sc.result_modules()
     chosen = [m for m in modules if not names or m.rsplit(".", 1)[-1] in names]
     if names and len(chosen) != len(names):
@@ -27,8 +28,15 @@ def _reproduce(names: list[str]) -> None:
         t0 = time.perf_counter()
         importlib.import_module(name).reproduce()
         print(f"   done in {time.perf_counter() - t0:.1f} s", flush=True)
-    if not names and RESULTS.is_dir():
-        stale = [p for p in RESULTS.rglob("*") if p.is_file() and p.stat().st_mtime < start]
+    if RESULTS.is_dir():
+        # Stale: older than this run, in a result folder this run wrote to (all folders
+        # when every module was reproduced).
+        folders = [f for f in RESULTS.iterdir() if f.is_dir()]
+        if names:
+            folders = [f for f in folders
+                       if any(p.stat().st_mtime >= start for p in f.iterdir() if p.is_file())]
+        stale = [p for f in folders for p in f.iterdir()
+                 if p.is_file() and p.stat().st_mtime < start]
         for path in stale:
             path.unlink()
         if stale:

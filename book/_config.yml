@@ -39,6 +39,7 @@ sphinx:
     add_module_names: false
     nb_execution_raise_on_error: true
     nb_merge_streams: true
+    nb_render_markdown_format: myst
     html_static_path: ["_static"]
     mathjax_path: mathjax/tex-chtml.js
     html_show_copyright: false

@@ -3,7 +3,14 @@
 import numpy as np
 import pytest
 
-from ams.fem.geometry import Magnet, Part, SpringGeometry, pole_magnets, reference_spring
+from ams.fem.geometry import (
+    Magnet,
+    Part,
+    SpringGeometry,
+    halbach_magnets,
+    pole_magnets,
+    reference_spring,
+)
 from ams.fem.materials import linear_iron
 from ams.fem.mesh import (
     BAND,
@@ -127,3 +134,15 @@ def test_outward_halbach_ring_has_its_strong_side_outside():
         torque = exact_torque(exact_solution(SpringGeometry(rotor, stator)), angles)
         amp[outward] = np.max(np.abs(torque))
     assert amp[True] > 3 * amp[False]
+
+
+def test_shared_magnet_edges_on_half_cells_make_no_degenerate_triangles():
+    """Touching magnets whose shared edge falls on half a cell: the two floating-point
+    copies of the edge must land on one node line (regression)."""
+    geometry = SpringGeometry(Part(0.01, 0.03),
+                              Part(0.031, 0.05, halbach_magnets(2, 3, 0.031, 0.036)))
+    mesh = build_mesh(geometry, MeshSpec(180, 1e-3, 0.3, 4))
+    p = mesh.xy[mesh.tri]
+    area = 0.5 * ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+                  - (p[:, 2, 0] - p[:, 0, 0]) * (p[:, 1, 1] - p[:, 0, 1]))
+    assert area.min() > 1e-3 * np.median(area)

@@ -166,7 +166,15 @@ def _angular_offsets(part: Part, n: int) -> np.ndarray:
     d = TWO_PI / n
     delta = np.zeros(n)
     taken = np.full(n, np.nan)
-    for e in part.edge_angles():
+    # Edges shared by touching magnets appear once per magnet, as floating-point copies
+    # that may round to neighbouring node lines: merge copies equal modulo 2 pi first.
+    edges = np.sort(part.edge_angles())
+    if edges.size:
+        keep = np.append(True, np.diff(edges) > 1e-9)
+        if edges.size > 1 and TWO_PI - edges[-1] + edges[0] <= 1e-9:
+            keep[-1] = False
+        edges = edges[keep]
+    for e in edges:
         j = int(np.round(e / d)) % n
         move = np.mod(e - j * d + np.pi, TWO_PI) - np.pi
         if not np.isnan(taken[j]):
@@ -278,5 +286,7 @@ def _check_orientation(mesh: PolarMesh) -> None:
     p = mesh.xy[mesh.tri]
     area2 = ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
              - (p[:, 2, 0] - p[:, 0, 0]) * (p[:, 1, 1] - p[:, 0, 1]))
-    if np.any(area2 <= 0):
-        raise ValueError("mesh has inverted triangles: magnet edges too close; raise n_theta")
+    if np.any(area2 <= 1e-9 * np.median(np.abs(area2))):
+        raise ValueError(
+            "mesh has inverted or degenerate triangles: magnet edges too close; raise n_theta"
+        )
