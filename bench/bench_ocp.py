@@ -1,10 +1,14 @@
 """Speed of the co-design OCP (issue 4): one solve at 600 RPM (N = 2100) and a
-5-start multistart in 2 processes. Prints times and their ratio to the goals
-(ratio <= 1 meets the goal). Not a test: timings depend on the machine's load."""
+5-start multistart in 2 processes (the first call of a fresh process included).
+Prints times and their ratio to the goals (ratio <= 1 meets the goal). Not a test:
+timings depend on the machine's load."""
 
 from __future__ import annotations
 
 import dataclasses
+import json
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -47,16 +51,48 @@ def main() -> None:
     print(f"no-spring solve (same solver, design fixed by bounds): {stats['wall']:.3f} s,"
           f" {stats['iter_count']} it")
 
-    for label in ("cold pool", "warm pool"):
-        t0 = time.perf_counter()
-        r = ocp.solve(cfg, n_jobs=2)
-        wall = time.perf_counter() - t0
+    # The first multistart of a process pays for everything: this process builds its
+    # solver while the worker process starts, imports ams and builds its own (see
+    # ams.ocp._multistart_shared). Measured in a fresh interpreter, so that nothing
+    # built above is reused; imports (before the clock starts) are not part of it.
+    first, repeat = _fresh_multistart()
+    for label, wall in (("first call in a fresh process, solver build + worker start-up"
+                         " included", first),
+                        ("repeated call in that process, solvers and worker warm", repeat)):
         print(f"5-start multistart, 2 processes ({label}): {wall:.3f} s"
-              f" -> ratio to goal {wall / GOAL_MULTISTART:.2f}; best A = {r.amplitude:.3f} N m")
+              f" -> ratio to goal {wall / GOAL_MULTISTART:.2f}")
+    t0 = time.perf_counter()
+    r = ocp.solve(cfg, n_jobs=2)
+    wall = time.perf_counter() - t0
+    print(f"5-start multistart, 2 processes (this process, its solver already built, worker"
+          f" starts up): {wall:.3f} s -> ratio {wall / GOAL_MULTISTART:.2f};"
+          f" best A = {r.amplitude:.3f} N m")
     t0 = time.perf_counter()
     ocp.solve(cfg, n_jobs=1)
     wall = time.perf_counter() - t0
     print(f"5-start multistart, 1 process: {wall:.3f} s -> ratio {wall / GOAL_MULTISTART:.2f}")
+
+
+_FRESH = """
+import json, time
+from ams import ocp
+cfg = ocp.OcpConfig()
+t0 = time.perf_counter()
+ocp.solve(cfg, n_jobs=2)
+t1 = time.perf_counter()
+ocp.solve(cfg, n_jobs=2)
+t2 = time.perf_counter()
+print(json.dumps([t1 - t0, t2 - t1]))
+"""
+
+
+def _fresh_multistart() -> tuple[float, float]:
+    """Wall times (s) of the first and the second 2-process multistart in a new
+    Python process."""
+    out = subprocess.run([sys.executable, "-c", _FRESH], check=True, capture_output=True,
+                         text=True)
+    first, repeat = json.loads(out.stdout.strip().splitlines()[-1])
+    return float(first), float(repeat)
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ import pytest
 from ams import drivetrain as dt
 from ams import metrics, ocp, resimulate
 from ams.drivetrain import SpringSpec
-from ams.ocp import OcpConfig, OcpSolveError
+from ams.ocp import OcpConfig, OcpSolveError, SpeedBounds
 from ams.params import default_setup
 from ams.results import fixed_spring
 
@@ -104,6 +104,15 @@ def test_solver_is_built_once_per_structure() -> None:
     b = ocp.solver_for(dataclasses.replace(SMALL, spring=SpringSpec("none"), theta_init=1.0,
                                            alpha=0.0, design=None))
     assert a is b
+    # speed bounds in crank angle are extra constraint rows: another structure, one
+    # solver for both lower-bound readings
+    zero = ocp.solver_for(dataclasses.replace(SMALL, bounds=SpeedBounds(basis="angle")))
+    tube = ocp.solver_for(dataclasses.replace(SMALL, bounds=SpeedBounds("period", "tube",
+                                                                       basis="angle")))
+    assert zero is tube and zero is not a
+    with pytest.raises(ValueError, match="does not match"):
+        a.solve(dataclasses.replace(SMALL, bounds=SpeedBounds(basis="angle")),
+                ocp.inverse_dynamics_guess(SMALL, np.zeros(2)))
     other = dataclasses.replace(SMALL, spring=SpringSpec("prototype"))
     with pytest.raises(ValueError, match="does not match"):
         a.solve(other, ocp.inverse_dynamics_guess(other, np.zeros(2)))
@@ -129,6 +138,10 @@ def test_infeasible_problem_raises_with_ipopt_status() -> None:
 def test_bad_inputs_raise() -> None:
     with pytest.raises(ValueError, match="ramp"):
         ocp.SpeedBounds(ramp="linear")
+    with pytest.raises(ValueError, match="basis"):
+        ocp.SpeedBounds(basis="distance")
+    with pytest.raises(ValueError, match="theta"):
+        ocp.speed_bounds(OcpConfig(bounds=SpeedBounds(basis="angle")))
     with pytest.raises(ValueError, match="rpm"):
         OcpConfig(rpm=0.0)
     with pytest.raises(ValueError, match="alpha"):
@@ -172,23 +185,29 @@ def test_full_size_results_from_cache() -> None:
         _check_resimulation(r, fixed_spring.resimulation(r))
 
 
-@pytest.mark.parametrize("compile_c", [False, True])
-def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool) -> None:
+@pytest.mark.parametrize(("compile_c", "basis"), [(False, "time"), (True, "time"),
+                                                   (False, "angle"), (True, "angle")])
+def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool, basis: str) -> None:
     """The scattered per-stage gradient, Jacobian and Hessian equal CasADi's AD of
     the assembled NLP (which checks the index bookkeeping and the summation of
-    entries shared by several stages)."""
+    entries shared by several stages), with and without the speed-bound rows of the
+    angle basis."""
     import casadi as ca
 
     from ams import stagewise
 
     n = 12
     layout = ocp._Layout(n)
-    cfg = dataclasses.replace(SMALL, intervals=n)
+    cfg = dataclasses.replace(SMALL, intervals=n, bounds=SpeedBounds(basis=basis))
     dconf = dataclasses.replace(cfg.drivetrain(), theta_init=0.0)
-    stage = ocp._stage_function(dconf, SETUP, cfg.sample_time)
+    stage = ocp._stage_function(dconf, SETUP, cfg.sample_time, basis)
+    n_par = stage.size1_in(2)
+    assert stage.size1_out(1) == ocp.N_TRAPEZOID_ROWS + (ocp.N_ANGLE_ROWS if basis == "angle"
+                                                         else 0)
     data = (np.arange(n) >= 1).astype(float)[None, :]
-    nlp = stagewise.build(stage, layout.stage_index(), layout.n_w, data, 2, compile=compile_c)
-    sym = stagewise.build(stage, layout.stage_index(), layout.n_w, data, 2, compile=False)
+    nlp = stagewise.build(stage, layout.stage_index(), layout.n_w, data, n_par,
+                          compile=compile_c)
+    sym = stagewise.build(stage, layout.stage_index(), layout.n_w, data, n_par, compile=False)
     w, par = sym.nlp["x"], sym.nlp["p"]
     lam_f, lam_g = ca.MX.sym("lf"), ca.MX.sym("lg", sym.n_g)
     lag = lam_f * sym.nlp["f"] + ca.dot(lam_g, sym.nlp["g"])
@@ -199,7 +218,13 @@ def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool) -> None:
     rng = np.random.default_rng(1)
     wv = rng.normal(size=layout.n_w)
     wv[:2] = (12.0, 0.3)
-    pv, lf, lg = np.array([3.3, 1e-3]), 0.7, rng.normal(size=nlp.n_g)
+    if basis == "angle":
+        # angles spread over the whole cycle so that every piece of the rows is hit
+        wv[layout.theta()] = np.linspace(0.0, 2 * np.pi * cfg.revolutions, n + 1) + 0.01
+        wv[layout.omega()] = rng.uniform(0.0, 1.2 * cfg.mean_speed, n + 1)
+    pv = np.array(ocp.nlp_parameters(dataclasses.replace(cfg, alpha=1e-3)))
+    assert pv.size == n_par
+    lf, lg = 0.7, rng.normal(size=nlp.n_g)
     grad_ref, jac_ref, hess_ref, f_ref, g_ref = (np.asarray(ca.densify(m))
                                                  for m in ref(wv, pv, lf, lg))
     f_val, g_val = fg(wv, pv)
@@ -211,3 +236,113 @@ def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool) -> None:
     np.testing.assert_allclose(grad, grad_ref.ravel(), rtol=1e-10, atol=1e-10)
     np.testing.assert_allclose(jac, jac_ref, rtol=1e-10, atol=1e-9)
     np.testing.assert_allclose(hess, hess_ref, rtol=1e-9, atol=1e-8)
+
+
+# ------------------------------------------------------- speed bounds in crank angle
+def _angle_envelope(cfg: OcpConfig, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The angle-basis bounds of Eq. 8b written out independently of ams.ocp: ramps of
+    constant acceleration over the first and last ramp angle of crank angle, +-tol
+    between; "zero": the lower bound (1 - tol) omega_mean holds between the ramps
+    and is 0 in them (a step, which ams imposes one sample of angle early)."""
+    w, b = cfg.mean_speed, cfg.bounds
+    r, end = b.ramp_angle, 2 * np.pi * cfg.revolutions
+    shape = np.sqrt(np.clip(np.minimum(np.minimum(theta / r, (end - theta) / r), 1.0), 0, None))
+    ub = (1 + b.tolerance) * w * shape
+    if b.lower == "tube":
+        lb = (1 - b.tolerance) * w * shape
+    else:
+        lb = np.where((theta >= r) & (theta <= end - r), (1 - b.tolerance) * w, 0.0)
+    return lb, ub
+
+
+def _open_loop(r: ocp.OcpResult) -> tuple[np.ndarray, np.ndarray]:
+    """scipy (DOP853) run from rest with the zero-order-hold torque of ``r``: theta,
+    omega at the nodes (rad, rad/s)."""
+    from scipy.integrate import solve_ivp
+
+    cfg = ocp.config_from_dict(r.config)
+    dconf = cfg.drivetrain()
+    x = np.zeros(2)
+    theta, omega = [0.0], [0.0]
+    for uk in r.torque:
+        step = solve_ivp(lambda _t, y, u=uk: dt.reduced_rhs(y, u, r.design, dconf, SETUP),
+                         (0.0, cfg.sample_time), x, method="DOP853", rtol=1e-10, atol=1e-10)
+        x = step.y[:, -1]
+        theta.append(x[0])
+        omega.append(x[1])
+    return np.array(theta), np.array(omega)
+
+
+@pytest.mark.parametrize("lower", ["zero", "tube"])
+def test_angle_bounds_hold_on_solution_and_resimulation(lower: str) -> None:
+    """Speed bounds as functions of crank angle (Eq. 8b as path constraints): they
+    hold at every node of the solution, they shape it (a ramp bound is
+    active), and an independent scipy run of the optimal torque stays within
+    them to a small fraction of the mean speed."""
+    cfg = dataclasses.replace(SMALL, bounds=SpeedBounds("period", lower, basis="angle"))
+    for c in (dataclasses.replace(cfg, spring=SpringSpec("none")), cfg):
+        r = ocp.solve(c)
+        _check_constraints(r, tol=1e-4)
+        w = c.mean_speed
+        lb, ub = _angle_envelope(c, r.theta)
+        assert np.all(r.omega >= lb - 1e-4) and np.all(r.omega <= ub + 1e-4)
+        np.testing.assert_allclose(r.omega_ub, ub, atol=1e-12)
+        # the bounds in crank angle shape the solution: inside the ramps some node sits
+        # on a bound that differs from the envelope 0 <= omega <= (1 + tol) omega_mean
+        ramp = (r.theta > 0) & ((r.theta < c.bounds.ramp_angle + 2 * ocp.angle_step(c))
+                                | (r.theta > 2 * np.pi * c.revolutions - c.bounds.ramp_angle))
+        on_ub = np.abs(r.omega - r.omega_ub) < 1e-3 * w
+        on_lb = (np.abs(r.omega - r.omega_lb) < 1e-3 * w) & (r.omega_lb > 0)
+        assert np.any(ramp[:-1] & (on_ub | on_lb)[:-1])
+        _check_resimulation(r, resimulate.resimulate(r, open_loop=False))
+        theta_sim, omega_sim = _open_loop(r)
+        lb_sim, ub_sim = _angle_envelope(c, theta_sim)
+        # near theta = 0 and E the ramp bounds go like sqrt, whose slope diverges, so a
+        # tiny angle error there is a large speed error: compare squares (2 omega_mean
+        # d omega), bounded in theta, i.e. 0.5 % of the mean speed at full speed
+        assert np.max(omega_sim**2 - ub_sim**2) < 0.01 * w**2
+        if lower == "tube":
+            assert np.max(lb_sim**2 - omega_sim**2) < 0.01 * w**2
+        else:
+            # a step is not robust to tiny angle errors at the step itself: check it
+            # away from the nodes within two samples of angle of the step
+            end = 2 * np.pi * c.revolutions
+            near = np.minimum(np.abs(theta_sim - c.bounds.ramp_angle),
+                              np.abs(theta_sim - (end - c.bounds.ramp_angle)))
+            far = near > 2 * ocp.angle_step(c)
+            assert np.max(np.maximum(lb_sim - omega_sim, 0.0)[far]) < 0.005 * w
+        assert abs(theta_sim[-1] - 2 * np.pi * c.revolutions) < 0.005 * 2 * np.pi
+
+
+def test_infeasible_angle_bounds_raise_with_ipopt_status() -> None:
+    """Ramps of half a rotation of crank angle with 2 revolutions: even along the
+    upper bound the crank needs (E + 2 r) / U s, more than the horizon N Ts, so the
+    problem is infeasible and IPOPT must say so."""
+    cfg = dataclasses.replace(SMALL, spring=SpringSpec("none"),
+                              bounds=SpeedBounds("angle", "zero", basis="angle"))
+    end, r = 2 * np.pi * cfg.revolutions, cfg.bounds.ramp_angle
+    fastest = (end + 2 * r) / ((1 + cfg.bounds.tolerance) * cfg.mean_speed)
+    assert fastest > cfg.n * cfg.sample_time
+    with pytest.raises(OcpSolveError) as info:
+        ocp.solve(cfg)
+    assert info.value.status and info.value.status != "Solve_Succeeded"
+    assert info.value.status in str(info.value)
+
+
+def test_compiled_library_key_follows_the_structure() -> None:
+    """The compiled-library cache is keyed by the structure: rebuilt identically the
+    key is the same (so the library is reused), any change of the stage function
+    (sample time, speed-bound rows) or of the horizon gives another key."""
+    from ams import stagewise
+
+    dconf = dataclasses.replace(SMALL.drivetrain(), theta_init=0.0)
+
+    def key(ts: float = SMALL.sample_time, basis: str = "time", n: int = 12) -> str:
+        stage = ocp._stage_function(dconf, SETUP, ts, basis)
+        layout = ocp._Layout(n)
+        data = (np.arange(n) >= 1).astype(float)[None, :]
+        return stagewise.structure_key(stage, layout.stage_index(), data, layout.n_w,
+                                       stage.size1_in(2))
+
+    assert key() == key()
+    assert len({key(), key(ts=1e-3), key(basis="angle"), key(n=13)}) == 4

@@ -126,6 +126,10 @@ def sensitivity_cases() -> list[tuple[str, str, OcpConfig, Setup]]:
     for ramp, lower in (("period", "tube"), ("angle", "zero"), ("angle", "tube")):
         cases.append((f"bounds: ramp '{ramp}', lower '{lower}'", "speed bounds",
                       dataclasses.replace(base, bounds=SpeedBounds(ramp, lower)), s0))
+    for ramp, lower in ANGLE_BOUNDS:
+        cases.append((angle_label(ramp, lower), "speed bounds",
+                      dataclasses.replace(base, bounds=SpeedBounds(ramp, lower, basis="angle")),
+                      s0))
     for label, th, br, di in (
         ("theta_init = 3.3, direction -1", 3.3, 1, -1),
         ("theta_init = 3.3 - pi (measured from O4 side)", 3.3 - np.pi, 1, 1),
@@ -153,11 +157,38 @@ def sensitivity_cases() -> list[tuple[str, str, OcpConfig, Setup]]:
     return cases
 
 
+#: The speed-bound readings in crank angle (Eq. 8b as path constraints): ramp over
+#: half a rotation ("angle") or a quarter ("period") of crank angle, lower bound
+#: 0 in the ramps or following them.
+ANGLE_BOUNDS = (("angle", "zero"), ("angle", "tube"), ("period", "zero"), ("period", "tube"))
+
+
+def angle_label(ramp: str, lower: str) -> str:
+    """Label of the sensitivity case with speed bounds in crank angle."""
+    return f"bounds in crank angle: ramp '{ramp}', lower '{lower}'"
+
+
+def angle_bounds_pairs(recompute: bool = False) -> dict[tuple[str, str], tuple[OcpResult,
+                                                                            OcpResult]]:
+    """The 600 RPM no-spring / spring solutions (trajectories) under every reading of
+    the speed bounds in crank angle, keyed by (ramp, lower)."""
+    out = {}
+    for ramp, lower in ANGLE_BOUNDS:
+        cfg = main_config(bounds=SpeedBounds(ramp, lower, basis="angle"))
+        out[ramp, lower] = (solve(no_spring(cfg), recompute=recompute),
+                            solve(cfg, recompute=recompute))
+    return out
+
+
 def case_summary(label: str, group: str, config: OcpConfig, setup: Setup,
                  recompute: bool = False) -> CaseSummary:
     """Cached summary of one sensitivity case (solves both OCPs if needed; only the
-    headline numbers are stored, not the trajectories)."""
+    headline numbers are stored, not the trajectories, except for the speed bounds
+    in crank angle, whose cached solutions :func:`angle_bounds_pairs` also plots)."""
     def compute() -> CaseSummary:
+        if config.bounds.basis == "angle":
+            return summarise(label, group, solve(no_spring(config), setup),
+                             solve(config, setup))
         return summarise(label, group, ocp.solve(no_spring(config), setup, n_jobs=N_JOBS),
                          ocp.solve(config, setup, n_jobs=N_JOBS))
 
@@ -278,5 +309,8 @@ def reproduce() -> None:
     """Recompute every cached result of this chapter from scratch."""
     main = [*table3(recompute=True), *rpm400(recompute=True)]
     for r in tqdm(main, desc="re-simulation"):
+        resimulation(r, recompute=True)
+    angle = angle_bounds_pairs(recompute=True)
+    for r in tqdm([r for pair in angle.values() for r in pair], desc="re-simulation (angle)"):
         resimulation(r, recompute=True)
     sensitivity(recompute=True, progress=True)
