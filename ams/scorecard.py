@@ -38,6 +38,7 @@ class Reference:
     tol: float
     why: str
     kind: str  # "paper" or "target"
+    role: str = "result"  # "result" or "input" (a setting the model reads)
 
 
 @dataclass(frozen=True)
@@ -53,6 +54,7 @@ class Row:
     tolerance: str
     status: str  # "ok" | "off" | "missing"
     kind: str
+    role: str
 
 
 def _flatten(table: dict[str, Any], prefix: str = "") -> dict[str, dict[str, Any]]:
@@ -81,10 +83,13 @@ def load_references(path: Path, kind: str) -> list[Reference]:
             raise ValueError(f"{path.name}: row {rid} lacks {sorted(missing)}")
         if row["tol_kind"] not in TOL_KINDS:
             raise ValueError(f"{path.name}: row {rid} has tol_kind {row['tol_kind']!r}")
+        if row.get("role", "result") not in ("result", "input"):
+            raise ValueError(f"{path.name}: row {rid} has role {row['role']!r}")
         refs.append(Reference(
             id=rid, description=row["description"], value=float(row["value"]),
             unit=row["unit"], source=row["source"], tol_kind=row["tol_kind"],
             tol=float(row["tol"]), why=row["why"], kind=kind,
+            role=row.get("role", "result"),
         ))
     return refs
 
@@ -164,7 +169,7 @@ def scorecard(recompute: bool = False) -> list[Row]:
         rows.append(Row(
             id=ref.id, description=ref.description, paper=ref.value, ours=value,
             unit=ref.unit, source=ref.source, tolerance=tolerance_text(ref),
-            status=status(ref, value), kind=ref.kind,
+            status=status(ref, value), kind=ref.kind, role=ref.role,
         ))
     return rows
 
