@@ -22,6 +22,7 @@ import tempfile
 import time
 import warnings
 from collections.abc import Callable, Mapping, Sequence
+from functools import lru_cache
 from pathlib import Path
 from types import ModuleType
 from typing import Any, TypeVar
@@ -60,12 +61,20 @@ def canonical(obj: Any) -> Any:
     raise TypeError(f"cannot hash an input of type {type(obj).__name__}: {obj!r}")
 
 
+@lru_cache(maxsize=256)
+def _source(name: str, path: str | None, mtime: float, module: ModuleType) -> str:
+    return inspect.getsource(module)
+
+
 def code_fingerprint(modules: Sequence[ModuleType]) -> str:
-    """SHA-256 of the source of the given modules (sorted by name)."""
+    """SHA-256 of the source of the given modules (sorted by name). Each module's source
+    is read once and again only when its file changes."""
     h = hashlib.sha256()
     for mod in sorted(modules, key=lambda m: m.__name__):
+        path = getattr(mod, "__file__", None)
+        mtime = os.path.getmtime(path) if path and os.path.exists(path) else -1.0
         h.update(mod.__name__.encode())
-        h.update(inspect.getsource(mod).encode())
+        h.update(_source(mod.__name__, path, mtime, mod).encode())
     return h.hexdigest()
 
 

@@ -15,6 +15,7 @@ import math
 import pkgutil
 import tomllib
 from dataclasses import asdict, dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -94,14 +95,24 @@ def load_references(path: Path, kind: str) -> list[Reference]:
     return refs
 
 
-def references() -> list[Reference]:
-    """All rows: the paper's values, then the verification targets."""
+def _mtime(path: Path) -> float:
+    return path.stat().st_mtime if path.exists() else -1.0
+
+
+@lru_cache(maxsize=4)
+def _references(paper_mtime: float, target_mtime: float) -> tuple[Reference, ...]:
     refs = load_references(PAPER_VALUES, "paper") + load_references(VERIFICATION_TARGETS, "target")
     ids = [r.id for r in refs]
     dupes = {i for i in ids if ids.count(i) > 1}
     if dupes:
         raise ValueError(f"duplicate scorecard ids: {sorted(dupes)}")
-    return refs
+    return tuple(refs)
+
+
+def references() -> list[Reference]:
+    """All rows: the paper's values, then the verification targets (the files are
+    parsed once, and again only when they change)."""
+    return list(_references(_mtime(PAPER_VALUES), _mtime(VERIFICATION_TARGETS)))
 
 
 def paper_value(row_id: str) -> float:
@@ -159,12 +170,12 @@ def our_values(recompute: bool = False) -> dict[str, float]:
 def scorecard(recompute: bool = False) -> list[Row]:
     """The scorecard rows, paper (or target) vs ours, with their status."""
     ours = our_values(recompute=recompute)
-    known = {r.id for r in references()}
-    unknown = set(ours) - known
+    refs = references()
+    unknown = set(ours) - {r.id for r in refs}
     if unknown:
         raise ValueError(f"results modules fill rows that no reference defines: {sorted(unknown)}")
     rows = []
-    for ref in references():
+    for ref in refs:
         value = ours.get(ref.id)
         rows.append(Row(
             id=ref.id, description=ref.description, paper=ref.value, ours=value,
