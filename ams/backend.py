@@ -42,3 +42,10 @@ def atan2(y: Any, x: Any) -> Any:
 def fabs(x: Any) -> Any:
     """Absolute value, numpy or CasADi."""
     return ca.fabs(x) if is_symbolic(x) else np.abs(x)
+
+
+def where(condition: Any, if_true: Any, if_false: Any) -> Any:
+    """Elementwise ``if_true`` where ``condition`` else ``if_false``, numpy or CasADi."""
+    if is_symbolic(condition, if_true, if_false):
+        return ca.if_else(condition, if_true, if_false)
+    return np.where(condition, if_true, if_false)

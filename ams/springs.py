@@ -154,15 +154,9 @@ def adaptive_amplitude_phase(amplitude: Any, npp: int, phi1: Any, phi2: Any) -> 
     n = check_order(npp, "npp")
     signed = adaptive_signed_amplitude(amplitude, n, phi1, phi2)
     c = bk.sqrt(2 * amplitude**2 * (1 + bk.cos(n * (phi2 - phi1))))
-    mean = (phi1 + phi2) / 2
-    if bk.is_symbolic(signed):
-        import casadi as ca
-
-        psi = mean + ca.if_else(signed < 0, np.pi / n, 0.0)
-    else:
-        psi = mean + np.where(np.asarray(signed) < 0, np.pi / n, 0.0)
-        if np.ndim(psi) == 0:
-            psi = float(psi)
+    psi = (phi1 + phi2) / 2 + bk.where(signed < 0, np.pi / n, 0.0)
+    if not bk.is_symbolic(psi) and np.ndim(psi) == 0:
+        psi = float(psi)
     return c, psi
 
 
