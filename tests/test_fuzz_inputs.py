@@ -1,29 +1,19 @@
-"""Property test of every public entry point: bad numbers give a clear error or a finite
-result, never a NaN, a crash from deep inside numpy, or a hang.
-
-:data:`TABLE` lists, per public function (or dataclass), a valid call and the arguments
-to fuzz. An argument is named ``x`` (replaced; in an array its first entry is replaced),
-``x[i]`` (entry i of a tuple) or ``x.f`` / ``x.f.g`` (a field of a dataclass argument,
-replaced with ``dataclasses.replace``). Each fuzzed call must either raise ``ValueError``
-or ``TypeError`` whose message names the argument, or return a result whose every number
-is finite. :data:`MODULES` are checked for completeness: every name in their ``__all__``
-that is a function or dataclass needs an entry (or a reason in :data:`EXEMPT`). To cover
-another module, add it to :data:`MODULES` and its functions to :data:`TABLE`.
+"""Property test of the model modules' entry points: bad numbers give a clear error or
+a finite result, never a NaN, a crash from deep inside numpy, or a hang (the rules of an
+entry are in :mod:`fuzzing`). :data:`MODULES` are checked for completeness: every
+function or class in their ``__all__`` needs an entry in :data:`TABLE` (or a reason in
+:data:`EXEMPT`). The packages (rig, convex, sweeps, FE) are in ``test_fuzz_packages.py``.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import inspect
-import signal
-import warnings
-from collections.abc import Callable
-from contextlib import contextmanager
 from typing import Any
 
 import casadi as ca
 import numpy as np
 import pytest
+from fuzzing import BAD, VALUES, Entry, call, uncovered
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -52,31 +42,6 @@ EXEMPT = {
     "metrics.Energy": "a result record built by energy()",
     "params.Setup": "its parts are fuzzed field by field (Motor, Linkage, ...)",
 }
-#: The values every numeric argument meets, besides random ones.
-BAD = (np.nan, np.inf, -np.inf, -1.0, -1e15, 0.0, 1e15, 0, -3, 2.5, "x", None, True, [], ())
-#: Bound on the size of random numbers ("huge" is 1e15: beyond it, a product of two
-#: legitimate inputs may overflow a double, which is not a defect of the check).
-HUGE = 1e15
-
-
-@dataclasses.dataclass(frozen=True)
-class Entry:
-    """A valid call of ``fn`` and the arguments to fuzz (all, if empty: see the module
-    text for the naming); ``names`` lists other words an error may use for an argument."""
-
-    fn: Callable
-    args: dict[str, Any]
-    fuzz: tuple[str, ...] = ()
-    names: dict[str, tuple[str, ...]] = dataclasses.field(default_factory=dict)
-
-    @property
-    def id(self) -> str:
-        return f"{self.fn.__module__.rsplit('.', 1)[-1]}.{self.fn.__name__}"
-
-    def targets(self) -> tuple[str, ...]:
-        return self.fuzz or tuple(self.args)
-
-
 TH = np.linspace(0.0, 2 * np.pi, 9)
 _X, _U = ca.SX.sym("x"), ca.SX.sym("u")
 DECAY = ca.Function("decay", [_X, _U, ca.SX.sym("p", 0)], [-_X + _U])
@@ -208,83 +173,12 @@ TABLE: list[Entry] = [
 ]
 
 
-def _replace(obj: Any, path: list[str], value: Any) -> Any:
-    """``obj`` with the field/entry at ``path`` replaced by ``value``."""
-    head, rest = path[0], path[1:]
-    if head.endswith("]"):
-        name, index = head[:-1].split("[")
-        seq = list(obj[name]) if isinstance(obj, dict) else list(getattr(obj, name))
-        seq[int(index)] = value
-        new = tuple(seq)
-        head = name
-    else:
-        current = obj[head] if isinstance(obj, dict) else getattr(obj, head)
-        if rest:
-            new = _replace(current, rest, value)
-        elif isinstance(current, np.ndarray) and isinstance(value, int | float) \
-                and not isinstance(value, bool):
-            new = current.astype(float)
-            new.flat[0] = value
-        else:
-            new = value
-    if isinstance(obj, dict):
-        return {**obj, head: new}
-    return dataclasses.replace(obj, **{head: new})
-
-
-def _finite(result: Any) -> bool:
-    if result is None or isinstance(result, str | bool):
-        return True
-    if dataclasses.is_dataclass(result):
-        return all(_finite(getattr(result, f.name)) for f in dataclasses.fields(result))
-    if isinstance(result, dict):
-        return all(_finite(v) for v in result.values())
-    if isinstance(result, list | tuple):
-        return all(_finite(v) for v in result)
-    return bool(np.all(np.isfinite(np.asarray(result, dtype=float))))
-
-
-@contextmanager
-def _time_limit(seconds: float):
-    def stop(signum, frame):
-        raise TimeoutError(f"no answer within {seconds} s")
-    old = signal.signal(signal.SIGALRM, stop)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
-
-
-def _call(entry: Entry, target: str | None, value: Any) -> None:
-    words = (target,) if target else ()
-    if target:
-        last = target.split(".")[-1].split("[")[0]
-        words = (target, last, *entry.names.get(target, ()))
-    with _time_limit(10.0), warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        try:
-            args = _replace(entry.args, target.split("."), value) if target else entry.args
-            result = entry.fn(**args)
-        except (ValueError, TypeError) as exc:
-            assert target, f"{entry.id}: the valid call raised {exc!r}"
-            assert any(w in str(exc) for w in words), (
-                f"{entry.id}({target}={value!r}): the error does not name {words}: {exc!r}")
-            return
-    assert _finite(result), f"{entry.id}({target}={value!r}) returned a non-finite result"
-
-
-VALUES = st.one_of(st.sampled_from(BAD), st.floats(-HUGE, HUGE),
-                   st.integers(-10**6, 10**6))
-
-
 @pytest.mark.parametrize("entry", TABLE, ids=lambda e: e.id)
 def test_bad_values_at_every_argument(entry: Entry):
-    _call(entry, None, None)
+    call(entry, None, None)
     for target in entry.targets():
         for value in BAD:
-            _call(entry, target, value)
+            call(entry, target, value)
 
 
 @pytest.mark.parametrize("entry", [e for e in TABLE if e.targets()], ids=lambda e: e.id)
@@ -293,16 +187,9 @@ def test_bad_values_at_every_argument(entry: Entry):
 @given(data=st.data())
 def test_random_values_at_every_argument(entry: Entry, data):
     target = data.draw(st.sampled_from(entry.targets()))
-    _call(entry, target, data.draw(VALUES))
+    call(entry, target, data.draw(VALUES))
 
 
 def test_every_public_function_has_an_entry():
-    covered = {f"{e.fn.__module__.rsplit('.', 1)[-1]}.{e.fn.__name__}" for e in TABLE}
-    public = set()
-    for module in MODULES:
-        for name in module.__all__:
-            obj = getattr(module, name)
-            if inspect.isfunction(obj) or inspect.isclass(obj):
-                public.add(f"{module.__name__.rsplit('.', 1)[-1]}.{name}")
-    missing = public - covered - set(EXEMPT)
-    assert not missing, f"public functions without a fuzz entry: {sorted(missing)}"
+    missing = uncovered(MODULES, TABLE, EXEMPT)
+    assert not missing, f"public functions without a fuzz entry: {missing}"

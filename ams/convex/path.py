@@ -119,7 +119,8 @@ def path_problem(config: po.PeriodicConfig, sset: SpringSet, surrogate: str = "s
                  setup: Setup | None = None) -> PathProblem:
     """Build (once per input, then reused in this process) the relaxation of the
     grid problem of ``config`` (see the module doc) with node bands beta_lo/hi
-    (default: the speed band squared over omega_mean^2)."""
+    (dimensionless: omega^2 / omega_mean^2 per node; default: the speed band squared
+    over omega_mean^2). Torques of the problem in N m, energies in J."""
     if surrogate not in SURROGATES:
         raise ValueError(f"surrogate must be one of {SURROGATES}, got {surrogate!r}")
     s = setup if setup is not None else default_setup()
@@ -195,8 +196,9 @@ def solve_bound(config: po.PeriodicConfig, sset: SpringSet, surrogate: str = "sh
                 beta_lo: np.ndarray | None = None, beta_hi: np.ndarray | None = None,
                 setup: Setup | None = None) -> PathBound:
     """The Level-2 bound on the grid problem of ``config`` (same K, spring set
-    ``sset``, held inertia) with node bands ``beta_lo/hi`` (default: the speed band
-    squared over omega_mean^2). Raises
+    ``sset``, held inertia) with node bands ``beta_lo/hi`` (dimensionless,
+    omega^2 / omega_mean^2; default: the speed band squared over omega_mean^2); the
+    bound is an RMS motor torque in N m. Raises
     :class:`ams.convex.fixed_motion.ConvexSolveError` unless the solver
     reports "Solved" (with given bands, after retrying with bands widened by up to
     1e-4, which keeps the relaxation valid)."""

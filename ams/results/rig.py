@@ -176,7 +176,8 @@ class RigTrace:
 
 def trace(case: str, rpm: float, mismatches: Mismatches = ALL_MISMATCHES,
           recompute: bool = False) -> RigTrace:
-    """The measured signals of one case at one speed (Figures 15-16), cached."""
+    """The measured signals of one case at one speed ``rpm`` (crank RPM), cached
+    (Figures 15-16): time in s, torques in N m, speeds in rad/s, energies in J."""
     index = [c.name for c in CASES].index(case)
 
     def compute() -> RigTrace:
@@ -218,8 +219,8 @@ SENSITIVITY_BANDWIDTHS = (10.0, 25.0)
 
 
 def sensitivity_settings() -> list[tuple[str, Mismatches, float]]:
-    """(label, mismatches, bandwidth) of the sensitivity table: no mismatch, each
-    alone, all, all but one; and all with another speed-loop bandwidth."""
+    """(label, mismatches, bandwidth in Hz) of the sensitivity table: no mismatch,
+    each alone, all, all but one; and all with another speed-loop bandwidth."""
     bw = DEFAULT_BANDWIDTH
     out = [("none", NO_MISMATCHES, bw)]
     out += [(f"only {n}", NO_MISMATCHES.only(n), bw) for n in MISMATCH_NAMES]

@@ -54,7 +54,8 @@ def ilc_inputs(rpm: float, settings: RigSettings) -> tuple[experiment.CaseInputs
 
 def ilc_study(rpm: float, ilc_settings: ilc.IlcSettings | None = None,
               recompute: bool = False) -> IlcStudy:
-    """Norm-optimal ILC of the feed-forward on the rig with all mismatches (cached)."""
+    """Norm-optimal ILC of the feed-forward on the rig with all mismatches at ``rpm``
+    (crank RPM), cached: tracking errors in rad/s, torques in N m, energies in J."""
     c = ilc_settings if ilc_settings is not None else ilc.IlcSettings()
     settings = rig_settings(ALL_MISMATCHES)
 

@@ -126,7 +126,8 @@ def lifted_model(theta: np.ndarray, omega: np.ndarray, torque: np.ndarray,
 
 def spectral_norm(matvec: Callable[[np.ndarray], np.ndarray],
                   rmatvec: Callable[[np.ndarray], np.ndarray], size: int) -> float:
-    """Largest singular value of a square operator given by its products (ARPACK)."""
+    """Largest singular value of a square operator given by its products (ARPACK),
+    in the units of the operator (dimensionless for the ILC's error maps)."""
     op = LinearOperator((size, size), matvec=matvec, rmatvec=rmatvec, dtype=float)
     return float(svds(op, k=1, return_singular_vectors=False, tol=1e-6,
                       random_state=0)[0])
@@ -164,9 +165,9 @@ class ZeroPhaseFilter:
 
 
 def convergence_factor(p_true: np.ndarray, gain: np.ndarray, q: ZeroPhaseFilter) -> float:
-    """``||Q (I - L P_true)||_2``: below 1, the learned input converges monotonically in
-    the 2-norm on the plant ``P_true`` (Bristow et al. 2006, lifted-system condition;
-    Q symmetric, so the adjoint applies Q first)."""
+    """``||Q (I - L P_true)||_2`` (dimensionless): below 1, the learned input converges
+    monotonically in the 2-norm on the plant ``P_true`` (Bristow et al. 2006,
+    lifted-system condition; Q symmetric, so the adjoint applies Q first)."""
     def mv(v: np.ndarray) -> np.ndarray:
         return q(v - gain @ (p_true @ v))
 

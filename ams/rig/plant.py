@@ -198,7 +198,8 @@ def plant_rhs(compliance: bool, setup: Setup | None = None) -> ca.Function:
 
 
 def initial_state(compliance: bool) -> np.ndarray:
-    """Rest at theta_motor = 0, undeflected coupling, zero work and loss."""
+    """Rest at theta_motor = 0 rad (speeds 0 rad/s), undeflected coupling, zero work
+    and loss (J): the plant's state vector, 4 entries rigid, 6 with compliance."""
     return np.zeros(6 if compliance else 4)
 
 
