@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["MAX_ORDER", "ArgumentTypeError", "check_choice", "check_finite", "check_integer",
-           "check_number"]
+__all__ = ["MAX_ORDER", "ArgumentTypeError", "check_bool", "check_choice", "check_finite",
+           "check_instance", "check_integer", "check_number", "check_vector"]
 
 #: Largest harmonic order or pole-pair number accepted (a typo guard; far above any spring).
 MAX_ORDER = 10**6
@@ -91,3 +91,30 @@ def check_choice(name: str, value: Any, options: Collection) -> Any:
     if not ok:
         raise ValueError(f"{name} must be one of {sorted(map(str, options))}, got {_show(value)}")
     return value
+
+
+def check_instance(name: str, value: Any, kind: type | tuple[type, ...]) -> Any:
+    """``value`` if it is an instance of ``kind``; :class:`ArgumentTypeError` otherwise."""
+    if not isinstance(value, kind):
+        names = " or ".join(k.__name__ for k in (kind if isinstance(kind, tuple) else (kind,)))
+        raise ArgumentTypeError(f"{name} must be a {names}, got {_show(value)}")
+    return value
+
+
+def check_bool(name: str, value: Any) -> bool:
+    """``value`` if it is a bool (or numpy bool); :class:`ArgumentTypeError` otherwise."""
+    if not isinstance(value, bool | np.bool_):
+        raise ArgumentTypeError(f"{name} must be True or False, got {_show(value)}")
+    return bool(value)
+
+
+def check_vector(name: str, value: Any, size: int | None = None, min_size: int = 1,
+                 non_negative: bool = False) -> np.ndarray:
+    """``value`` as a finite 1-D float array (of ``size`` entries, if given, else at
+    least ``min_size``); errors as :func:`check_finite`, and ``ValueError`` naming the
+    shape expected."""
+    arr = check_finite(value, name, non_negative)
+    if arr.ndim != 1 or (size is not None and arr.size != size) or arr.size < min_size:
+        want = f"{size} entries" if size is not None else f"at least {min_size} entries"
+        raise ValueError(f"{name} must be a vector of {want}, got shape {arr.shape}")
+    return arr

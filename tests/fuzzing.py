@@ -91,16 +91,26 @@ def _replace(obj: Any, path: list[str], value: Any) -> Any:
     return dataclasses.replace(obj, **{head: new})
 
 
-def _finite(result: Any) -> bool:
-    if result is None or isinstance(result, str | bool):
+def _finite(result: Any, depth: int = 0) -> bool:
+    """Every number in ``result`` (records, containers and, two levels deep, the
+    attributes of other objects) is finite."""
+    if result is None or isinstance(result, str | bool | np.bool_) or depth > 4 \
+            or callable(result):
         return True
     if dataclasses.is_dataclass(result):
-        return all(_finite(getattr(result, f.name)) for f in dataclasses.fields(result))
+        return all(_finite(getattr(result, f.name), depth + 1)
+                   for f in dataclasses.fields(result))
     if isinstance(result, dict):
-        return all(_finite(v) for v in result.values())
+        return all(_finite(v, depth + 1) for v in result.values())
     if isinstance(result, list | tuple):
-        return all(_finite(v) for v in result)
-    return bool(np.all(np.isfinite(np.asarray(result, dtype=float))))
+        return all(_finite(v, depth + 1) for v in result)
+    try:
+        arr = np.asarray(result, dtype=float)
+    except (TypeError, ValueError):
+        if depth < 2 and hasattr(result, "__dict__"):
+            return all(_finite(v, depth + 1) for v in vars(result).values())
+        return True
+    return bool(np.all(np.isfinite(arr)))
 
 
 @contextmanager

@@ -200,5 +200,5 @@ def test_bad_input_raises() -> None:
         run_rig(ref, np.zeros(n), model_link.MINIMAL_SETTING, slow)
     with pytest.raises(ValueError, match="rate"):
         RigSettings(rate=0.0)
-    with pytest.raises(ValueError, match="reference and feedforward"):
+    with pytest.raises(ValueError, match="feedforward .* 3 entries"):
         SpeedController(design_gains(15.0, 0.01), np.zeros(3), np.zeros(4), TS, LIMIT)

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..checks import check_instance, check_number, check_vector
 from .encoder import Encoder, SpeedEstimator
 
 __all__ = ["PIGains", "SpeedController", "design_gains"]
@@ -36,6 +37,9 @@ class PIGains:
     tracking_time: float = 0.01
 
     def __post_init__(self) -> None:
+        check_number("kp (N m s/rad)", self.kp, allow_zero=True)
+        check_number("ki (N m/rad)", self.ki, allow_zero=True)
+        check_number("tracking_time (s)", self.tracking_time)
         for name in ("kp", "ki"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v >= 0):
@@ -48,6 +52,9 @@ def design_gains(bandwidth: float, inertia: float, ratio: float = 4.0) -> PIGain
     """PI gains for a speed loop of crossover ``bandwidth`` Hz on an inertia (kg m^2):
     ``Kp = J omega_c``, integral corner a factor ``ratio`` below the crossover
     (``Ki = Kp omega_c / ratio``), anti-windup tracking time ``T_i = Kp / Ki``."""
+    check_number("bandwidth (Hz)", bandwidth)
+    check_number("inertia (kg m^2)", inertia)
+    check_number("ratio (-)", ratio)
     if not (np.isfinite(bandwidth) and bandwidth > 0):
         raise ValueError(f"bandwidth must be positive (Hz), got {bandwidth!r}")
     if not (np.isfinite(inertia) and inertia > 0):
@@ -71,6 +78,13 @@ class SpeedController:
     def __init__(self, gains: PIGains, reference: np.ndarray, feedforward: np.ndarray,
                  sample_time: float, torque_limit: float, encoder: Encoder | None = None,
                  cutoff: float = 150.0) -> None:
+        check_instance("gains", gains, PIGains)
+        reference = check_vector("reference (rad/s)", reference)
+        feedforward = check_vector("feedforward (N m)", feedforward, size=reference.size)
+        check_number("sample_time (s)", sample_time)
+        check_number("torque_limit (N m)", torque_limit)
+        if encoder is not None:
+            check_instance("encoder", encoder, Encoder)
         ref = np.asarray(reference, dtype=float)
         ff = np.asarray(feedforward, dtype=float)
         if ref.ndim != 1 or ff.shape != ref.shape:

@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..checks import check_number
+
 __all__ = ["DriveCycle"]
 
 
@@ -31,6 +33,10 @@ class DriveCycle:
     tolerance: float = 0.1
 
     def __post_init__(self) -> None:
+        check_number("rpm (RPM)", self.rpm)
+        check_number("revolutions", self.revolutions)
+        check_number("ramp_fraction (of a rotation)", self.ramp_fraction)
+        check_number("tolerance (fraction)", self.tolerance, allow_zero=True, at_most=1.0)
         if not (np.isfinite(self.rpm) and self.rpm > 0):
             raise ValueError(f"rpm must be positive, got {self.rpm!r}")
         if not (np.isfinite(self.ramp_fraction) and self.ramp_fraction > 0):
@@ -38,7 +44,8 @@ class DriveCycle:
                              f"{self.ramp_fraction!r}")
         if not (np.isfinite(self.revolutions) and self.revolutions > 2 * self.ramp_fraction):
             raise ValueError(f"revolutions = {self.revolutions!r} is shorter than the two ramps "
-                             f"(2 x {self.ramp_fraction} rotation): the cycle must be longer")
+                             f"(2 x ramp_fraction = 2 x {self.ramp_fraction} rotation): the "
+                             "cycle must be longer")
         if not 0 <= self.tolerance < 1:
             raise ValueError(f"tolerance must be in [0, 1), got {self.tolerance!r}")
 

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import metrics
+from ..checks import check_finite, check_instance
 from ..ocp import OcpResult
 from ..params import Setup
 from .cycle import DriveCycle
@@ -72,6 +73,7 @@ def case_inputs(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult,
     """The inputs of ``case`` from the two OCPs of its speed (minimal spring, and
     co-design), resampled to the controller rate (feed-forward held, reference
     interpolated linearly)."""
+    _check_case(case, ocp_minimal, ocp_ams, settings)
     cfg_ts = float(ocp_minimal.time[1] - ocp_minimal.time[0])
     factor = int(round(cfg_ts * settings.rate))
     if factor < 1 or abs(factor / settings.rate - cfg_ts) > 1e-12:
@@ -91,9 +93,18 @@ def case_inputs(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult,
     return CaseInputs(ref, ff, design, lb, ub)
 
 
+def _check_case(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult,
+                settings: RigSettings) -> None:
+    check_instance("case", case, Case)
+    check_instance("ocp_minimal", ocp_minimal, OcpResult)
+    check_instance("ocp_ams", ocp_ams, OcpResult)
+    check_instance("settings", settings, RigSettings)
+
+
 def run_case(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult, settings: RigSettings,
              setup: Setup | None = None) -> tuple[RigRun, CaseInputs]:
     """Run one case of Table 5 on the rig; returns the run and its inputs."""
+    _check_case(case, ocp_minimal, ocp_ams, settings)
     inputs = case_inputs(case, ocp_minimal, ocp_ams, settings)
     run = run_rig(inputs.reference, inputs.feedforward, inputs.design, settings, setup,
                   feedback=case.feedback)
@@ -103,6 +114,8 @@ def run_case(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult, settings: R
 def speed_violation(run: RigRun, inputs: CaseInputs) -> tuple[float, float]:
     """Share of samples whose measured speed is outside the bounds, and the largest
     excursion beyond them (rad/s)."""
+    check_instance("run", run, RigRun)
+    check_instance("inputs", inputs, CaseInputs)
     w = run.omega_meas
     lb, ub = inputs.lower[:w.size], inputs.upper[:w.size]
     excess = np.maximum(lb - w, 0.0) + np.maximum(w - ub, 0.0)
@@ -111,5 +124,10 @@ def speed_violation(run: RigRun, inputs: CaseInputs) -> tuple[float, float]:
 
 def reductions(before: np.ndarray, after: np.ndarray) -> np.ndarray:
     """Reductions in % of ``after`` against ``before`` (elementwise)."""
+    before = check_finite(before, "before")
+    after = check_finite(after, "after")
+    if before.shape != after.shape:
+        raise ValueError(f"before and after must have one shape, got {before.shape} and "
+                         f"{after.shape}")
     return np.array([metrics.reduction(float(b), float(a)) for b, a in
                      zip(np.ravel(before), np.ravel(after), strict=True)]).reshape(np.shape(before))

@@ -36,10 +36,18 @@ from scipy.signal import lfilter
 from scipy.sparse.linalg import LinearOperator, svds
 
 from .. import sim
+from ..checks import (
+    ArgumentTypeError,
+    check_finite,
+    check_instance,
+    check_integer,
+    check_number,
+    check_vector,
+)
 from ..params import Setup, default_setup
 from . import plant
 from .plant import Mismatches
-from .run import RigSettings, run_rig
+from .run import MAX_TORQUE, RigSettings, check_speeds, run_rig
 
 __all__ = ["IlcHistory", "IlcSettings", "convergence_factor", "learning_gain", "lifted_model",
            "run_ilc", "spectral_norm", "ZeroPhaseFilter"]
@@ -58,6 +66,11 @@ class IlcSettings:
     q_cutoff: float = 50.0
 
     def __post_init__(self) -> None:
+        check_integer("block (samples)", self.block, low=1, high=10**6)
+        check_number("weight (-)", self.weight)
+        check_integer("iterations", self.iterations, low=1, high=10**4)
+        check_number("margin (fraction)", self.margin, allow_zero=True, at_most=0.99)
+        check_number("q_cutoff (Hz)", self.q_cutoff)
         if not (np.isfinite(self.q_cutoff) and self.q_cutoff > 0):
             raise ValueError(f"q_cutoff must be positive (Hz), got {self.q_cutoff!r}")
         if isinstance(self.block, bool) or int(self.block) != self.block or self.block < 1:
@@ -88,6 +101,19 @@ def lifted_model(theta: np.ndarray, omega: np.ndarray, torque: np.ndarray,
     ``mismatches``: the plant to linearise (default: none, the OCP's model);
     ``substeps``: RK4 substeps per sample of the linearised step (2, i.e. 1/8000 s,
     is ample for a learning model and four times cheaper than the rig's 8)."""
+    theta = check_vector("theta (rad)", theta)
+    omega = check_speeds("omega (rad/s)", omega)
+    if omega.size != theta.size:
+        raise ValueError(f"omega must have the {theta.size} samples of theta, got {omega.size}")
+    torque = check_speeds("torque (N m)", torque, MAX_TORQUE)
+    if torque.size != theta.size:
+        raise ValueError(f"torque must have the {theta.size} samples of theta, got {torque.size}")
+    design = tuple(check_vector("design (rad)", design, size=2))
+    check_instance("settings", settings, RigSettings)
+    check_integer("block (samples)", block, low=1, high=theta.size)
+    if mismatches is not None:
+        check_instance("mismatches", mismatches, Mismatches)
+    check_integer("substeps", substeps, low=1, high=1024)
     s = setup if setup is not None else default_setup()
     m = mismatches if mismatches is not None else Mismatches()
     n = torque.size
@@ -124,10 +150,23 @@ def lifted_model(theta: np.ndarray, omega: np.ndarray, torque: np.ndarray,
     return out
 
 
+def _check_square(name: str, value: np.ndarray, size: int | None = None) -> np.ndarray:
+    arr = check_finite(value, name)
+    if arr.ndim != 2 or arr.shape[0] != arr.shape[1] or arr.size == 0 or \
+            (size is not None and arr.shape[0] != size):
+        want = f"{size} x {size}" if size is not None else "square"
+        raise ValueError(f"{name} must be a {want} matrix, got shape {arr.shape}")
+    return arr
+
+
 def spectral_norm(matvec: Callable[[np.ndarray], np.ndarray],
                   rmatvec: Callable[[np.ndarray], np.ndarray], size: int) -> float:
     """Largest singular value of a square operator given by its products (ARPACK),
     in the units of the operator (dimensionless for the ILC's error maps)."""
+    if not (callable(matvec) and callable(rmatvec)):
+        raise ArgumentTypeError(f"matvec and rmatvec must be callables, got {matvec!r}, "
+                                f"{rmatvec!r}")
+    check_integer("size", size, low=1, high=10**7)
     op = LinearOperator((size, size), matvec=matvec, rmatvec=rmatvec, dtype=float)
     return float(svds(op, k=1, return_singular_vectors=False, tol=1e-6,
                       random_state=0)[0])
@@ -136,6 +175,8 @@ def spectral_norm(matvec: Callable[[np.ndarray], np.ndarray],
 def learning_gain(p: np.ndarray, weight: float) -> np.ndarray:
     """Norm-optimal learning matrix ``L = (P^T P + s I)^{-1} P^T`` with
     ``s = weight sigma_max(P)^2``."""
+    p = _check_square("p", p)
+    check_number("weight (-)", weight)
     sigma = spectral_norm(lambda v: p @ v, lambda v: p.T @ v, p.shape[0])
     return np.linalg.solve(p.T @ p + weight * sigma**2 * np.eye(p.shape[1]), p.T)
 
@@ -150,6 +191,9 @@ class ZeroPhaseFilter:
     sample_time: float
 
     def __post_init__(self) -> None:
+        if not (isinstance(self.cutoff, float | int) and self.cutoff == np.inf):
+            check_number("cutoff (Hz)", self.cutoff)
+        check_number("sample_time (s)", self.sample_time)
         if not self.cutoff > 0:
             raise ValueError(f"cutoff must be positive (Hz; inf: no filter), got {self.cutoff!r}")
 
@@ -168,6 +212,9 @@ def convergence_factor(p_true: np.ndarray, gain: np.ndarray, q: ZeroPhaseFilter)
     """``||Q (I - L P_true)||_2`` (dimensionless): below 1, the learned input converges
     monotonically in the 2-norm on the plant ``P_true`` (Bristow et al. 2006,
     lifted-system condition; Q symmetric, so the adjoint applies Q first)."""
+    p_true = _check_square("p_true", p_true)
+    gain = _check_square("gain", gain, p_true.shape[0])
+    check_instance("q", q, ZeroPhaseFilter)
     def mv(v: np.ndarray) -> np.ndarray:
         return q(v - gain @ (p_true @ v))
 
@@ -206,6 +253,13 @@ def run_ilc(reference: np.ndarray, feedforward: np.ndarray, theta: np.ndarray,
     ``settings`` (module doc; the torque noise is drawn anew every trial).
     ``reference``, ``feedforward``: the OCP's speed and torque at the controller
     rate; ``theta``: its crank angle there (rad)."""
+    reference = check_speeds("reference (rad/s)", reference)
+    feedforward = check_vector("feedforward (N m)", feedforward, size=reference.size)
+    theta = check_vector("theta (rad)", theta, size=reference.size)
+    design = tuple(check_vector("design (rad)", design, size=2))
+    check_instance("settings", settings, RigSettings)
+    if ilc is not None:
+        check_instance("ilc", ilc, IlcSettings)
     c = ilc if ilc is not None else IlcSettings()
     n = reference.size
     nb = n // c.block

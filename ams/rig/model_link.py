@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..checks import check_instance, check_integer, check_number, check_vector
 from ..drivetrain import DrivetrainConfig
 from ..ocp import OcpConfig, OcpResult, SpeedBounds, config_from_dict, speed_bounds
 from ..spring_kinds import NoSpring, PrototypeSpring
@@ -35,6 +36,7 @@ OCP_SAMPLE_TIME = 1.0 / 2000.0
 
 def linkage_config(theta_init: float = EXPERIMENT_THETA_INIT) -> DrivetrainConfig:
     """The drivetrain (Eq. 5, reduced) with no spring on the crank axle."""
+    check_number("theta_init (rad)", theta_init, positive=False)
     return DrivetrainConfig(theta_init=theta_init, spring=NoSpring())
 
 
@@ -44,6 +46,10 @@ def experiment_ocp_config(rpm: float, design: tuple[float, float] | None = None,
     Eq. 13: ``design`` fixes the unit angles (rad; None: optimise them, multistart
     of ``starts``). The horizon is OcpConfig's default, (revolutions + 1/2) periods
     of the mean speed, so that the quarter-rotation ramps fit."""
+    check_number("rpm (RPM)", rpm)
+    if design is not None:
+        design = tuple(check_vector("design (rad)", design, size=2))
+    check_integer("starts", starts, low=1, high=1000)
     d = None if design is None else (float(design[0]), float(design[1]))
     return OcpConfig(rpm=rpm, theta_init=EXPERIMENT_THETA_INIT, spring=PrototypeSpring(),
                      design=d, revolutions=EXPERIMENT_REVOLUTIONS, sample_time=OCP_SAMPLE_TIME,
@@ -56,6 +62,8 @@ def speed_bounds_on_grid(config: OcpConfig, factor: int) -> tuple[np.ndarray, np
     """The OCP's speed bounds (Eq. 8b, time basis) at the ``factor`` times finer
     controller grid of the same horizon: lower and upper bound (rad/s) at the
     ``factor N + 1`` instants."""
+    check_instance("config", config, OcpConfig)
+    check_integer("factor", factor, low=1, high=10**4)
     fine = OcpConfig(rpm=config.rpm, theta_init=config.theta_init, spring=config.spring,
                      design=config.design, revolutions=config.revolutions,
                      sample_time=config.sample_time / factor, intervals=config.n * factor,
@@ -65,4 +73,5 @@ def speed_bounds_on_grid(config: OcpConfig, factor: int) -> tuple[np.ndarray, np
 
 def result_config(result: OcpResult) -> OcpConfig:
     """The OCP settings that produced ``result``."""
+    check_instance("result", result, OcpResult)
     return config_from_dict(result.config)

@@ -32,8 +32,18 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
+from .. import backend as bk
 from .. import drivetrain, springs
 from .. import linkage as lk
+from ..checks import (
+    MAX_ORDER,
+    check_bool,
+    check_finite,
+    check_instance,
+    check_integer,
+    check_number,
+    check_vector,
+)
 from ..params import Setup, default_setup
 from .model_link import EXPERIMENT_THETA_INIT, linkage_config
 
@@ -71,6 +81,16 @@ class Mismatches:
     seed: int = 0
 
     def __post_init__(self) -> None:
+        for name in MISMATCH_NAMES:
+            check_bool(name, getattr(self, name))
+        for name in ("stiffness", "coulomb_speed"):
+            check_number(name, getattr(self, name))
+        for name in ("coupling_damping", "coulomb_torque", "ripple_amplitude", "noise_std"):
+            check_number(name, getattr(self, name), allow_zero=True)
+        check_vector("unit_scale", self.unit_scale, size=2)
+        check_number("theta_init_error (rad)", self.theta_init_error, positive=False)
+        check_integer("ripple_order", self.ripple_order, low=1, high=MAX_ORDER)
+        check_integer("seed", self.seed, low=0, high=2**63)
         for name in ("stiffness", "coulomb_speed"):
             if not (np.isfinite(getattr(self, name)) and getattr(self, name) > 0):
                 raise ValueError(f"{name} must be positive and finite, got {getattr(self, name)!r}")
@@ -117,6 +137,9 @@ def plant_parameters(design: tuple[float, float], mismatches: Mismatches,
     (A2, A4) of unit 1 and of unit 2 (N m, Eq. 13); true theta_init (rad); Coulomb
     torque (N m) and smoothing speed (rad/s); ripple amplitude (N m) and order;
     coupling stiffness (N m/rad) and damping (N m s/rad)."""
+    design = check_vector("design (rad)", design, size=2)
+    check_instance("mismatches", mismatches, Mismatches)
+    check_number("theta_init (rad)", theta_init, positive=False)
     m = mismatches
     a2, a4 = springs.PROTOTYPE_AMPLITUDES
     s1, s2 = m.unit_scale if m.amplitude_spread else (1.0, 1.0)
@@ -130,6 +153,9 @@ def plant_parameters(design: tuple[float, float], mismatches: Mismatches,
 
 def spring_torque(theta: object, par: object) -> object:
     """Spring torque on the motor shaft in N m (Eq. 13 with per-unit amplitudes)."""
+    if not bk.is_symbolic(theta, par):
+        theta = check_finite(theta, "theta (rad)")
+        par = check_vector("par", par, size=N_PARAMS)
     total = 0 * theta
     for unit in range(2):
         for j, n in enumerate(ORDERS):
@@ -139,6 +165,9 @@ def spring_torque(theta: object, par: object) -> object:
 
 def spring_energy(theta: object, par: object) -> object:
     """Spring potential energy in J (-dU/dtheta = :func:`spring_torque`)."""
+    if not bk.is_symbolic(theta, par):
+        theta = check_finite(theta, "theta (rad)")
+        par = check_vector("par", par, size=N_PARAMS)
     total = 0 * theta
     for unit in range(2):
         for j, n in enumerate(ORDERS):
@@ -200,6 +229,7 @@ def plant_rhs(compliance: bool, setup: Setup | None = None) -> ca.Function:
 def initial_state(compliance: bool) -> np.ndarray:
     """Rest at theta_motor = 0 rad (speeds 0 rad/s), undeflected coupling, zero work
     and loss (J): the plant's state vector, 4 entries rigid, 6 with compliance."""
+    check_bool("compliance", compliance)
     return np.zeros(6 if compliance else 4)
 
 
@@ -207,6 +237,8 @@ def kinetic_energy(states: np.ndarray, par: np.ndarray, setup: Setup | None = No
                    ) -> np.ndarray:
     """Kinetic energy in J of mechanical states (k, 2) rigid ``(theta, omega)`` or
     (k, 4) with compliance ``(theta_m, omega_m, theta_c, omega_c)``."""
+    states = check_finite(states, "states")
+    par = check_vector("par", par, size=N_PARAMS)
     s = setup if setup is not None else default_setup()
     x = np.atleast_2d(states)
     j_spring = s.spring.prototype_rotor_inertia
@@ -224,6 +256,8 @@ def stored_energy(states: np.ndarray, par: np.ndarray, setup: Setup | None = Non
                   ) -> np.ndarray:
     """Kinetic + spring + coupling energy in J of mechanical states (k, 2) or (k, 4)
     (the plant states without the work and loss columns)."""
+    states = check_finite(states, "states")
+    par = check_vector("par", par, size=N_PARAMS)
     x = np.atleast_2d(states)
     e = kinetic_energy(x, par, setup) + spring_energy(x[:, 0], par)
     if x.shape[1] == 4:
@@ -236,6 +270,8 @@ def max_substep(mismatches: Mismatches, max_speed: float, setup: Setup | None = 
     """Largest RK4 substep (s) that resolves the plant: 0.3 / lambda with lambda the
     coupling's natural frequency (rad/s) with compliance, else eight times the
     largest crank speed (the 4th spring order, twice over)."""
+    check_instance("mismatches", mismatches, Mismatches)
+    check_number("max_speed (rad/s)", max_speed)
     s = setup if setup is not None else default_setup()
     lam = 8.0 * max_speed
     if mismatches.compliance:

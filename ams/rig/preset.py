@@ -24,6 +24,7 @@ import casadi as ca
 import numpy as np
 
 from .. import drivetrain, metrics, sim, springs
+from ..checks import check_instance, check_number, check_vector
 from ..params import Setup, default_setup
 from .model_link import EXPERIMENT_THETA_INIT, EXPERIMENT_TORQUE_LIMIT, linkage_config
 
@@ -42,6 +43,9 @@ def preset_energy() -> float:
 def breakeven_time(preset: float, saving_per_cycle: float, cycle_time: float) -> float:
     """Operating time in s after which a per-cycle saving (J) over cycles of
     ``cycle_time`` s has paid back the pre-set energy (J)."""
+    check_number("preset (J)", preset, allow_zero=True)
+    check_number("saving_per_cycle (J)", saving_per_cycle)
+    check_number("cycle_time (s)", cycle_time)
     if not saving_per_cycle > 0:
         raise ValueError(f"saving_per_cycle must be positive (J), got {saving_per_cycle!r}")
     if not cycle_time > 0:
@@ -52,6 +56,8 @@ def breakeven_time(preset: float, saving_per_cycle: float, cycle_time: float) ->
 def phase_step(start: float, target: float) -> float:
     """Smallest shaft turn (rad) that moves a unit's phase from ``start`` to
     ``target`` modulo the unit's period pi (Npp = 2)."""
+    check_number("start (rad)", start, positive=False)
+    check_number("target (rad)", target, positive=False)
     period = 2 * np.pi / springs.PROTOTYPE_NPP
     return float((target - start + period / 2) % period - period / 2)
 
@@ -70,6 +76,11 @@ class PresetManoeuvre:
     rate: float = 4000.0
 
     def __post_init__(self) -> None:
+        check_number("duration (s)", self.duration, at_most=60.0)
+        check_number("stator_inertia (kg m^2)", self.stator_inertia)
+        check_number("bandwidth (Hz)", self.bandwidth)
+        check_number("rate (Hz)", self.rate, at_most=1e6)
+        check_number("stator_damping (N m s/rad)", self.stator_damping, allow_zero=True)
         for name in ("duration", "stator_inertia", "bandwidth", "rate"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
@@ -124,6 +135,8 @@ def stable_shaft_angle(phase: float, near: float) -> float:
     """Shaft angle nearest ``near`` (rad) at which a unit of phase ``phase`` sits in
     a stable equilibrium (``Npp (theta + phi) = pi`` mod 2 pi; its 4th order vanishes
     there too and the stiffness stays positive, Eq. 13)."""
+    check_number("phase (rad)", phase, positive=False)
+    check_number("near (rad)", near, positive=False)
     n = springs.PROTOTYPE_NPP
     base = np.pi / n - phase
     return float(near + phase_step(near, base))
@@ -137,6 +150,10 @@ def simulate_preset(start: tuple[float, float], target: tuple[float, float],
     equilibrium, release its brake, turn by the phase step (the stator follows),
     dwell a fifth of the move for the stator to settle, brake; finally return the
     shaft to 0. Five moves share ``settings.duration`` equally."""
+    start = tuple(check_vector("start (rad)", start, size=2))
+    target = tuple(check_vector("target (rad)", target, size=2))
+    if settings is not None:
+        check_instance("settings", settings, PresetManoeuvre)
     st = settings if settings is not None else PresetManoeuvre()
     s = setup if setup is not None else default_setup()
     rhs = _rhs(st, (float(start[0]), float(start[1])), s)

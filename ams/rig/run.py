@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import metrics, sim
+from ..checks import check_bool, check_instance, check_integer, check_number, check_vector
 from ..params import Setup, default_setup
 from . import plant
 from .controller import PIGains, SpeedController, design_gains
@@ -30,12 +31,32 @@ from .encoder import Encoder
 from .model_link import EXPERIMENT_TORQUE_LIMIT
 from .plant import Mismatches
 
-__all__ = ["DEFAULT_BANDWIDTH", "NOMINAL_INERTIA", "RigRun", "RigSettings", "run_rig"]
+__all__ = ["DEFAULT_BANDWIDTH", "MAX_SPEED", "MAX_TORQUE", "NOMINAL_INERTIA", "RigRun",
+           "RigSettings", "check_speeds", "run_rig"]
 
 #: Speed-loop crossover (Hz) and the inertia it is designed for (kg m^2): motor +
 #: crank + spring rotor + the load at a mid transmission ratio (r^2 ~ 0.15).
 DEFAULT_BANDWIDTH = 15.0
 NOMINAL_INERTIA = 0.012
+
+
+#: Largest speed (rad/s, about 95,000 RPM) a reference may ask of the rig: far above any
+#: drive of this kind; a larger value is a unit slip (RPM or deg/s given as rad/s).
+MAX_SPEED = 1e4
+#: Largest torque (N m) a feed-forward or linearisation torque may have: a unit slip
+#: guard far above the drive (28.7 N m peak).
+MAX_TORQUE = 1e4
+
+
+def check_speeds(name: str, value: object, limit: float = MAX_SPEED) -> np.ndarray:
+    """``value`` as a finite vector within +-``limit`` (default: speeds in rad/s within
+    +-:data:`MAX_SPEED`; pass :data:`MAX_TORQUE` for torques in N m)."""
+    check_number("limit", limit)
+    w = check_vector(name, value)
+    if np.max(np.abs(w)) > limit:
+        raise ValueError(f"{name} must stay within +-{limit:g}, got a largest "
+                         f"|value| of {np.max(np.abs(w)):.3g}")
+    return w
 
 
 @dataclass(frozen=True)
@@ -55,6 +76,13 @@ class RigSettings:
     mismatches: Mismatches = field(default_factory=Mismatches)
 
     def __post_init__(self) -> None:
+        check_number("rate (Hz)", self.rate)
+        check_integer("substeps", self.substeps, low=1, high=1024)
+        check_integer("cpr (counts per revolution)", self.cpr, low=1, high=2**31)
+        check_number("cutoff (Hz)", self.cutoff)
+        check_instance("gains", self.gains, PIGains)
+        check_number("torque_limit (N m)", self.torque_limit)
+        check_instance("mismatches", self.mismatches, Mismatches)
         if not (np.isfinite(self.rate) and self.rate > 0):
             raise ValueError(f"rate must be positive (Hz), got {self.rate!r}")
         if not (np.isfinite(self.torque_limit) and self.torque_limit > 0):
@@ -98,6 +126,15 @@ def run_rig(reference: np.ndarray, feedforward: np.ndarray, design: tuple[float,
     """Run the rig once: speed ``reference`` (rad/s) and ``feedforward`` torque (N m)
     at the controller rate, spring unit angles ``design`` (rad); ``feedback=False``
     applies the feed-forward alone (open loop, still saturated)."""
+    reference = check_speeds("reference (rad/s)", reference)
+    feedforward = check_speeds("feedforward (N m)", feedforward, MAX_TORQUE)
+    if feedforward.size != reference.size:
+        raise ValueError(f"feedforward must have the {reference.size} samples of reference, "
+                         f"got {feedforward.size}")
+    design = tuple(check_vector("design (rad)", design, size=2))
+    if settings is not None:
+        check_instance("settings", settings, RigSettings)
+    check_bool("feedback", feedback)
     st = settings if settings is not None else RigSettings()
     s = setup if setup is not None else default_setup()
     ref = np.asarray(reference, dtype=float)

@@ -1,0 +1,185 @@
+"""Property test of the packages' entry points (the simulated rig, the convex sizing, the
+sweep engine and the envelope sizing): bad numbers give a clear error or a finite result,
+never a NaN, a crash from deep inside numpy/CasADi/cvxpy, or a hang (the rules of an
+entry are in :mod:`fuzzing`). Every public function or class of :data:`MODULES` needs an
+entry in :data:`TABLE` or a reason in :data:`EXEMPT`. Calls that run a simulation or a
+solve use tiny problems (two crank revolutions, a few hundred samples)."""
+
+from __future__ import annotations
+
+import dataclasses
+from functools import cache
+from typing import Any
+
+import numpy as np
+import pytest
+from fuzzing import BAD, VALUES, Entry, call, uncovered
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from ams import ocp
+from ams.rig import controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run
+
+MODULES = (controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run)
+#: Public callables without an entry, and why.
+EXEMPT = {
+    "rig.experiment.Case": "Table 5's on/off flags of a case (booleans; the four cases are "
+                           "constants of the module)",
+    "rig.experiment.CaseInputs": "a record built by case_inputs()",
+    "rig.ilc.IlcHistory": "a result record built by run_ilc()",
+    "rig.preset.PresetResult": "a result record built by simulate_preset()",
+    "rig.run.RigRun": "a result record built by run_rig()",
+}
+
+TS = 1.0 / 4000.0
+
+
+@cache
+def small_pair() -> tuple[ocp.OcpResult, ocp.OcpResult]:
+    """The experiment's two OCPs at 600 RPM, shortened to one revolution, one start."""
+    out = []
+    for design in (model_link.MINIMAL_SETTING, None):
+        cfg = dataclasses.replace(model_link.experiment_ocp_config(600.0, design, starts=1),
+                                  revolutions=1.0)
+        out.append(ocp.solve(cfg))
+    return out[0], out[1]
+
+
+def _rig_inputs() -> dict[str, Any]:
+    r = small_pair()[1]
+    n = 2 * r.torque.size
+    return {"reference": np.interp(np.arange(n) * TS, r.time, r.omega),
+            "feedforward": np.repeat(r.torque, 2), "design": tuple(r.design)}
+
+
+def _case_args() -> dict[str, Any]:
+    minimal, ams = small_pair()
+    return {"case": experiment.CASES[3], "ocp_minimal": minimal, "ocp_ams": ams,
+            "settings": run.RigSettings()}
+
+
+def _violation_args() -> dict[str, Any]:
+    rig_run, inputs = experiment.run_case(**_case_args())
+    return {"run": rig_run, "inputs": inputs}
+
+
+def _lifted_args() -> dict[str, Any]:
+    r = small_pair()[1]
+    n = 2 * r.torque.size
+    t = np.arange(n) * TS
+    return {"theta": np.interp(t, r.time, r.theta), "omega": np.interp(t, r.time, r.omega),
+            "torque": np.repeat(r.torque, 2), "design": tuple(r.design),
+            "settings": run.RigSettings(), "block": 40}
+
+
+def _ilc_args() -> dict[str, Any]:
+    a = _lifted_args()
+    return {"reference": a["omega"], "feedforward": a["torque"], "theta": a["theta"],
+            "design": a["design"], "settings": run.RigSettings(),
+            "ilc": ilc.IlcSettings(block=40, iterations=1)}
+
+
+P3 = np.array([[1.0, 0.0, 0.0], [0.5, 1.0, 0.0], [0.2, 0.5, 1.0]])
+Q3 = ilc.ZeroPhaseFilter(50.0, 1e-3)
+PAR = plant.plant_parameters((0.1, 0.7), plant.NO_MISMATCHES)
+STATES = np.array([[0.1, 60.0], [0.2, 61.0]])
+GAINS = controller.PIGains(2.0, 50.0)
+
+TABLE: list[Entry] = [
+    # controller, cycle, encoder
+    Entry(controller.PIGains, {"kp": 2.0, "ki": 50.0, "tracking_time": 0.01}),
+    Entry(controller.design_gains, {"bandwidth": 20.0, "inertia": 0.01, "ratio": 4.0}),
+    Entry(controller.SpeedController,
+          {"gains": GAINS, "reference": np.full(8, 60.0), "feedforward": np.zeros(8),
+           "sample_time": TS, "torque_limit": 28.7, "encoder": encoder.Encoder(),
+           "cutoff": 150.0}),
+    Entry(cycle.DriveCycle, {"rpm": 600.0, "revolutions": 8.0, "ramp_fraction": 0.25,
+                             "tolerance": 0.1}),
+    Entry(encoder.Encoder, {"cpr": 8192}),
+    Entry(encoder.SpeedEstimator, {"encoder": encoder.Encoder(), "sample_time": TS,
+                                   "cutoff": 150.0}),
+    # plant
+    Entry(plant.Mismatches, {f.name: getattr(plant.ALL_MISMATCHES, f.name)
+                             for f in dataclasses.fields(plant.Mismatches)},
+          ("stiffness", "coupling_damping", "coulomb_torque", "coulomb_speed",
+           "unit_scale[0]", "unit_scale", "theta_init_error", "ripple_amplitude",
+           "ripple_order", "noise_std", "seed", "compliance")),
+    Entry(plant.initial_state, {"compliance": True}),
+    Entry(plant.plant_parameters, {"design": (0.1, 0.7), "mismatches": plant.ALL_MISMATCHES,
+                                   "theta_init": 3.3}),
+    Entry(plant.max_substep, {"mismatches": plant.ALL_MISMATCHES, "max_speed": 70.0}),
+    Entry(plant.spring_torque, {"theta": np.linspace(0, 6, 5), "par": PAR}),
+    Entry(plant.spring_energy, {"theta": np.linspace(0, 6, 5), "par": PAR}),
+    Entry(plant.kinetic_energy, {"states": STATES, "par": PAR}),
+    Entry(plant.stored_energy, {"states": STATES, "par": PAR}),
+    # run, experiment
+    Entry(run.check_speeds, {"name": "the_speed", "value": np.array([1.0, -2.0]),
+                             "limit": 100.0}, ("value", "limit"), {"value": ("the_speed",)}),
+    Entry(run.RigSettings, {"rate": 4000.0, "substeps": 8, "cpr": 8192, "cutoff": 150.0,
+                            "gains": GAINS, "torque_limit": 28.7,
+                            "mismatches": plant.NO_MISMATCHES}),
+    Entry(run.run_rig, lambda: {**_rig_inputs(), "settings": run.RigSettings(),
+                                "feedback": True},
+          ("reference", "feedforward", "design", "design[0]", "settings", "feedback"),
+          seconds=30.0),
+    Entry(experiment.reductions, {"before": np.array([2.0, 3.0, 4.0]),
+                                  "after": np.array([1.0, 1.5, 3.0])}),
+    Entry(experiment.case_inputs, _case_args, ("case", "ocp_minimal", "ocp_ams", "settings")),
+    Entry(experiment.run_case, _case_args, ("case", "ocp_minimal", "settings"), seconds=30.0),
+    Entry(experiment.speed_violation, _violation_args, ("run", "inputs")),
+    # ilc
+    Entry(ilc.IlcSettings, {"block": 8, "weight": 0.05, "iterations": 20, "margin": 0.05,
+                            "q_cutoff": 50.0}),
+    # an infinite cutoff is a valid filter (Q = I), so only finite bad values are errors
+    Entry(ilc.ZeroPhaseFilter, {"cutoff": 50.0, "sample_time": 1e-3}, ("sample_time",)),
+    Entry(ilc.spectral_norm, {"matvec": lambda v: P3 @ v, "rmatvec": lambda v: P3.T @ v,
+                              "size": 3}, ("size", "matvec")),
+    Entry(ilc.learning_gain, {"p": P3, "weight": 0.05}),
+    Entry(ilc.convergence_factor, {"p_true": P3, "gain": np.linalg.inv(P3), "q": Q3}),
+    Entry(ilc.lifted_model, _lifted_args, ("theta", "omega", "torque", "design[0]",
+                                           "settings", "block"), seconds=30.0),
+    Entry(ilc.run_ilc, _ilc_args, ("reference", "design[1]", "settings", "ilc",
+                                   "ilc.weight"), seconds=60.0),
+    # model link
+    Entry(model_link.experiment_ocp_config, {"rpm": 600.0, "design": (0.1, 0.7), "starts": 5},
+          names={"design": ("design",)}),
+    Entry(model_link.linkage_config, {"theta_init": 3.3}),
+    Entry(model_link.result_config, lambda: {"result": small_pair()[1]}),
+    Entry(model_link.speed_bounds_on_grid,
+          lambda: {"config": model_link.result_config(small_pair()[1]), "factor": 2}),
+    # pre-set manoeuvre
+    Entry(preset.PresetManoeuvre, {"duration": 0.24, "stator_inertia": 5e-4,
+                                   "stator_damping": 0.05, "bandwidth": 30.0,
+                                   "rate": 4000.0}),
+    Entry(preset.breakeven_time, {"preset": 17.6, "saving_per_cycle": 10.0,
+                                  "cycle_time": 0.8}),
+    Entry(preset.preset_energy, {}),
+    Entry(preset.phase_step, {"start": 0.1, "target": 1.2}),
+    Entry(preset.stable_shaft_angle, {"phase": 0.4, "near": 1.0}),
+    Entry(preset.simulate_preset, {"start": (0.0, 0.0), "target": (0.3, 1.0),
+                                   "settings": preset.PresetManoeuvre(duration=0.05)},
+          ("start", "start[0]", "target[1]", "settings", "settings.duration"),
+          seconds=30.0),
+]
+
+
+@pytest.mark.parametrize("entry", TABLE, ids=lambda e: e.id)
+def test_bad_values_at_every_argument(entry: Entry):
+    call(entry, None, None)
+    for target in entry.targets():
+        for value in BAD:
+            call(entry, target, value)
+
+
+@pytest.mark.parametrize("entry", [e for e in TABLE if e.targets()], ids=lambda e: e.id)
+@settings(max_examples=10, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_random_values_at_every_argument(entry: Entry, data):
+    target = data.draw(st.sampled_from(entry.targets()))
+    call(entry, target, data.draw(VALUES))
+
+
+def test_every_public_function_has_an_entry():
+    missing = uncovered(MODULES, TABLE, EXEMPT)
+    assert not missing, f"public functions without a fuzz entry: {missing}"
