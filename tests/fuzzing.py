@@ -37,13 +37,17 @@ HUGE = 1e15
 class Entry:
     """A valid call of ``fn`` (``args``, or a function building them once) and the
     arguments to fuzz (all, if empty: see the module text for the naming); ``names``
-    lists other words an error may use for an argument; ``seconds`` bounds one call."""
+    lists other words an error may use for an argument; ``seconds`` bounds one call;
+    ``errors``: other exception classes that are a clear answer for some values (for
+    example a solver's "infeasible" for a torque limit too low), if they name the
+    argument too."""
 
     fn: Callable
     args: dict[str, Any] | Callable[[], dict[str, Any]]
     fuzz: tuple[str, ...] = ()
     names: dict[str, tuple[str, ...]] = dataclasses.field(default_factory=dict)
     seconds: float = 10.0
+    errors: tuple[type[Exception], ...] = ()
 
     @property
     def id(self) -> str:
@@ -138,7 +142,7 @@ def call(entry: Entry, target: str | None, value: Any) -> None:
             base = entry.arguments()
             args = _replace(base, target.split("."), value) if target else base
             result = entry.fn(**args)
-        except (ValueError, TypeError) as exc:
+        except (ValueError, TypeError, *entry.errors) as exc:
             assert target, f"{entry.id}: the valid call raised {exc!r}"
             assert any(w in str(exc) for w in words), (
                 f"{entry.id}({target}={value!r}): the error does not name {words}: {exc!r}")

@@ -11,6 +11,7 @@ import dataclasses
 from functools import cache
 from typing import Any
 
+import cvxpy as cp
 import numpy as np
 import pytest
 from fuzzing import BAD, VALUES, Entry, call, uncovered
@@ -18,9 +19,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ams import ocp
+from ams.convex import alternation, feasible_sets, fixed_motion, path
+from ams.ocp import periodic
 from ams.rig import controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run
+from ams.spring_kinds import AdaptiveSpring, PrototypeSpring, SineSpring
 
-MODULES = (controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run)
+MODULES = (controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run,
+           alternation, feasible_sets, fixed_motion, path)
 #: Public callables without an entry, and why.
 EXEMPT = {
     "rig.experiment.Case": "Table 5's on/off flags of a case (booleans; the four cases are "
@@ -29,6 +34,12 @@ EXEMPT = {
     "rig.ilc.IlcHistory": "a result record built by run_ilc()",
     "rig.preset.PresetResult": "a result record built by simulate_preset()",
     "rig.run.RigRun": "a result record built by run_rig()",
+    "convex.alternation.AlternationResult": "a result record built by alternate()",
+    "convex.fixed_motion.ConvexSolveError": "an exception class",
+    "convex.fixed_motion.SizingProblem": "a record built by sizing_problem()",
+    "convex.fixed_motion.SizingResult": "a result record built by size_spring()",
+    "convex.path.PathBound": "a result record built by solve_bound()",
+    "convex.path.PathProblem": "a record built by path_problem()",
 }
 
 TS = 1.0 / 4000.0
@@ -77,6 +88,18 @@ def _ilc_args() -> dict[str, Any]:
     return {"reference": a["omega"], "feedforward": a["torque"], "theta": a["theta"],
             "design": a["design"], "settings": run.RigSettings(),
             "ilc": ilc.IlcSettings(block=40, iterations=1)}
+
+
+SMALL_OCP = ocp.OcpConfig(rpm=600.0, revolutions=2.0, sample_time=1e-3, starts=1)
+MOTION = fixed_motion.constant_speed_motion(600.0, 1.0, 1e-3)
+SINE_SET = feasible_sets.spring_set(SineSpring(polar=True))
+PROTO_SET = feasible_sets.spring_set(PrototypeSpring())
+PERIODIC = periodic.PeriodicConfig(points=60, spring_inertia=1.5e-5, starts=1)
+
+
+@cache
+def small_codesign() -> ocp.OcpResult:
+    return ocp.solve(SMALL_OCP)
 
 
 P3 = np.array([[1.0, 0.0, 0.0], [0.5, 1.0, 0.0], [0.2, 0.5, 1.0]])
@@ -160,6 +183,52 @@ TABLE: list[Entry] = [
                                    "settings": preset.PresetManoeuvre(duration=0.05)},
           ("start", "start[0]", "target[1]", "settings", "settings.duration"),
           seconds=30.0),
+    # convex sizing: feasible sets
+    Entry(feasible_sets.SpringSet, {"kind": "orders", "orders": (2, 4), "amplitudes": (10.0, 5.0),
+                                    "spring": "fourier", "budget": False, "reading": "A/n"},
+          ("kind", "orders", "orders[0]", "amplitudes[1]", "spring", "budget", "reading")),
+    Entry(feasible_sets.spring_set, {"spec": AdaptiveSpring(2, 10.0), "amplitude_max": 40.0},
+          ("spec", "amplitude_max")),
+    Entry(feasible_sets.coefficient_basis, {"theta": np.linspace(0, 6, 7), "orders": (2, 4)},
+          ("theta", "orders", "orders[0]")),
+    Entry(feasible_sets.constraints, {"c": cp.Variable(2), "sset": SINE_SET, "bounds": None,
+                                      "budget": None},
+          ("c", "sset", "bounds", "budget")),
+    Entry(feasible_sets.design_coefficients, {"design": np.array([0.3, 1.1]),
+                                              "sset": PROTO_SET}, ("design", "sset")),
+    Entry(feasible_sets.recover, {"c": np.array([3.0, 4.0]), "sset": SINE_SET,
+                                  "weight": None}, ("c", "sset", "weight")),
+    Entry(feasible_sets.unit_phases_grid, {"points": 9}),
+    # convex sizing: Level 1 for a fixed motion
+    Entry(fixed_motion.Motion, {"theta": MOTION.theta, "omega": MOTION.omega,
+                                "sample_time": 1e-3, "theta_init": 3.3, "branch": 1,
+                                "direction": 1, "alpha": 0.0}),
+    Entry(fixed_motion.constant_speed_motion, {"rpm": 600.0, "revolutions": 1.0,
+                                               "sample_time": 1e-3, "theta_init": 3.3}),
+    Entry(fixed_motion.motion_of, lambda: {"result": small_codesign()}),
+    Entry(fixed_motion.torque_map, {"motion": MOTION, "orders": (2,), "inertia": 1e-5},
+          ("motion", "orders", "orders[0]", "inertia")),
+    Entry(fixed_motion.sizing_problem, {"motion": MOTION, "sset": SINE_SET, "inertia": 1e-5,
+                                        "objective": "rms"}),
+    Entry(fixed_motion.size_spring, {"motion": MOTION, "sset": SINE_SET, "inertia": 1e-5,
+                                     "objective": "rms", "torque_limit": 20.0, "budget": None,
+                                     "bounds": None, "solver": "CLARABEL"},
+          ("motion", "sset", "inertia", "objective", "torque_limit", "budget", "bounds",
+           "solver"), {"torque_limit": ("torque limit",), "budget": ("budget",)},
+          seconds=30.0, errors=(fixed_motion.ConvexSolveError,)),
+    # convex sizing: the Level-2 bound and the alternation
+    Entry(path.path_problem, {"config": PERIODIC, "sset": SINE_SET, "surrogate": "shared",
+                              "beta_lo": None, "beta_hi": None},
+          ("config", "sset", "surrogate", "beta_lo", "beta_hi"), seconds=30.0),
+    Entry(path.solve_bound, {"config": PERIODIC, "sset": SINE_SET, "surrogate": "shared",
+                             "beta_lo": None, "beta_hi": None},
+          ("config", "sset", "surrogate", "beta_lo", "beta_hi"), seconds=30.0),
+    Entry(path.tighten, {"config": PERIODIC, "sset": SINE_SET, "feasible_cost": 3.0,
+                         "margin": 1e-3, "rounds": 1},
+          ("config", "sset", "feasible_cost", "margin", "rounds"), seconds=60.0),
+    Entry(alternation.alternate, lambda: {"config": SMALL_OCP, "start": small_codesign(),
+                                          "max_iter": 2, "tol": 1e-4},
+          ("config", "start", "max_iter", "tol"), seconds=60.0),
 ]
 
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import ocp
+from ..checks import check_instance, check_integer, check_number
 from ..ocp import OcpConfig, OcpResult
 from ..params import Setup, default_setup
 from .feasible_sets import spring_set
@@ -55,6 +56,11 @@ def alternate(config: OcpConfig, start: OcpResult | None = None, max_iter: int =
     the amplitude changes by less than ``tol`` N m and the phase by less than ``tol``
     rad, or after ``max_iter`` rounds. ``config`` must have a free order-2 sine
     spring (its torque limit, bounds and horizon are used)."""
+    check_instance("config", config, OcpConfig)
+    if start is not None:
+        check_instance("start", start, OcpResult)
+    check_integer("max_iter", max_iter, low=1, high=10**4)
+    check_number("tol (N m, rad)", tol)
     if config.spring.name != "sine" or config.design is not None:
         raise ValueError("the alternation sizes a free sine spring: config.spring.name must "
                          f"be 'sine' with design None, got {config.spring.name!r}, "

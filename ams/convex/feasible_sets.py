@@ -33,12 +33,25 @@ import numpy as np
 from scipy.optimize import minimize
 
 from .. import springs
-from ..spring_kinds import SpringKind
+from ..checks import (
+    MAX_ORDER,
+    ArgumentTypeError,
+    check_bool,
+    check_choice,
+    check_finite,
+    check_instance,
+    check_integer,
+    check_number,
+    check_vector,
+)
+from ..spring_kinds import KINDS_TUPLE, SpringKind
 
 __all__ = ["SpringSet", "spring_set", "constraints", "recover", "design_coefficients",
            "coefficient_basis", "unit_phases_grid"]
 
 SET_KINDS = ("none", "orders", "prototype")
+#: The designs :func:`recover` can return.
+SPRING_DESIGNS = ("none", "sine", "adaptive", "prototype", "fourier")
 
 
 @dataclass(frozen=True)
@@ -58,6 +71,17 @@ class SpringSet:
     reading: str = springs.DEFAULT_ENERGY_READING
 
     def __post_init__(self) -> None:
+        check_choice("kind", self.kind, SET_KINDS)
+        check_choice("spring", self.spring, SPRING_DESIGNS)
+        check_bool("budget", self.budget)
+        check_choice("reading", self.reading, springs.MAGNET_ENERGY_READINGS)
+        if not (isinstance(self.orders, tuple | list)
+                and isinstance(self.amplitudes, tuple | list)):
+            raise ArgumentTypeError(f"orders and amplitudes must be tuples, got {self.orders!r} "
+                                    f"and {self.amplitudes!r}")
+        for a in self.amplitudes:
+            if a is not None:
+                check_number("amplitudes (N m)", a, allow_zero=True)
         if self.kind not in SET_KINDS:
             raise ValueError(f"kind must be one of {SET_KINDS}, got {self.kind!r}")
         for n in self.orders:
@@ -85,6 +109,8 @@ def spring_set(spec: SpringKind, amplitude_max: float = 40.0) -> SpringSet:
     """The exact convex set of a spring kind: none -> {0}; sine of order n -> disk of
     radius ``amplitude_max``; adaptive -> disk of radius 2 unit_amplitude; prototype ->
     the Toeplitz hull of Eq. 13."""
+    check_instance("spec", spec, KINDS_TUPLE)
+    check_number("amplitude_max (N m)", amplitude_max)
     if spec.name == "none":
         return SpringSet("none", (), (), spring="none")
     if spec.name == "sine":
@@ -95,9 +121,17 @@ def spring_set(spec: SpringKind, amplitude_max: float = 40.0) -> SpringSet:
                      tuple(float(a) for a in springs.PROTOTYPE_AMPLITUDES), spring="prototype")
 
 
+def _check_orders(orders: tuple[int, ...]) -> tuple[int, ...]:
+    if not isinstance(orders, tuple | list):
+        raise ArgumentTypeError(f"orders must be a tuple of integers, got {orders!r}")
+    return tuple(check_integer("orders", n, low=1, high=MAX_ORDER) for n in orders)
+
+
 def coefficient_basis(theta: np.ndarray, orders: tuple[int, ...]) -> np.ndarray:
     """Matrix B (len(theta), 2 len(orders)) with ``T(theta) = B c``: columns
     ``sin(n theta), cos(n theta)`` per order (theta in rad)."""
+    theta = check_finite(theta, "theta (rad)")
+    orders = _check_orders(orders)
     th = np.asarray(theta, dtype=float)[:, None]
     n = np.asarray(orders, dtype=float)[None, :]
     out = np.empty((th.shape[0], 2 * n.shape[1]))
@@ -111,6 +145,14 @@ def constraints(c: cp.Expression, sset: SpringSet, bounds: cp.Parameter | None =
     """cvxpy constraints that keep the coefficient vector c in ``sset``. ``bounds``
     (per-order amplitude bounds, N m) and ``budget`` (J) are parameters for the
     "orders" kind (unbounded orders get no cone; their bound entries are ignored)."""
+    check_instance("c", c, cp.Expression)
+    check_instance("sset", sset, SpringSet)
+    if c.size != sset.size:
+        raise ValueError(f"c must have the {sset.size} coefficients of sset, got {c.size}")
+    if bounds is not None:
+        check_instance("bounds", bounds, cp.Parameter)
+    if budget is not None:
+        check_instance("budget", budget, cp.Parameter)
     if sset.kind == "none":
         return [c == 0] if sset.size else []
     pairs = [cp.hstack([c[2 * j], c[2 * j + 1]]) for j in range(len(sset.orders))]
@@ -135,6 +177,12 @@ def constraints(c: cp.Expression, sset: SpringSet, bounds: cp.Parameter | None =
 def design_coefficients(design: np.ndarray, sset: SpringSet) -> np.ndarray:
     """Coefficients c of a spring's own design: sine ``(A, phi)``, adaptive or
     prototype ``(phi1, phi2)`` (rad); "fourier" designs are c already."""
+    check_instance("sset", sset, SpringSet)
+    design = check_vector("design", design, min_size=0)
+    want = {"none": 0, "fourier": sset.size}.get(sset.spring, 2)
+    if design.size != want:
+        raise ValueError(f"design must have {want} entries for a {sset.spring} spring, got "
+                         f"{design.size}")
     p = np.asarray(design, dtype=float)
     if sset.spring == "none":
         return np.zeros(0)
@@ -154,6 +202,7 @@ def design_coefficients(design: np.ndarray, sset: SpringSet) -> np.ndarray:
 def unit_phases_grid(points: int = 181) -> tuple[np.ndarray, np.ndarray]:
     """A grid over the torus of unit phases (phi1, phi2) of the prototype, one period
     of a unit (2 pi / Npp) each, (points^2,) arrays in rad."""
+    check_integer("points", points, low=1, high=10**4)
     g = np.linspace(0, 2 * np.pi / springs.PROTOTYPE_NPP, points, endpoint=False)
     p1, p2 = np.meshgrid(g, g, indexing="ij")
     return p1.ravel(), p2.ravel()
@@ -167,6 +216,12 @@ def recover(c: np.ndarray, sset: SpringSet, weight: np.ndarray | None = None
     the disk); prototype: the unit phases minimising ``(c(phi) - c)^T W (c(phi) - c)``
     (W = ``weight``, identity if None) by a grid over the torus polished with BFGS.
     Returns (design, coefficients of the design)."""
+    check_instance("sset", sset, SpringSet)
+    c = check_vector("c (N m)", c, size=sset.size, min_size=0)
+    if weight is not None:
+        weight = check_finite(weight, "weight")
+        if weight.shape != (sset.size, sset.size):
+            raise ValueError(f"weight must be {sset.size} x {sset.size}, got {weight.shape}")
     c = np.asarray(c, dtype=float)
     if sset.spring in ("none", "fourier"):
         return c.copy(), c.copy()

@@ -32,7 +32,10 @@ import numpy as np
 from scipy.optimize import minimize
 
 from .. import metrics
+from ..checks import check_choice, check_instance, check_number, check_vector
+from ..ocp import OcpResult
 from ..ocp import periodic as periodic_ocp
+from ..ocp.problem import MAX_INTERVALS
 from ..params import Setup, default_setup
 from .feasible_sets import (
     SpringSet,
@@ -43,8 +46,9 @@ from .feasible_sets import (
     unit_phases_grid,
 )
 
-__all__ = ["ConvexSolveError", "Motion", "SizingProblem", "SizingResult", "OBJECTIVES",
-           "motion_of", "constant_speed_motion", "torque_map", "sizing_problem", "size_spring"]
+__all__ = ["MAX_TORQUE_LIMIT", "ConvexSolveError", "Motion", "SizingProblem", "SizingResult",
+           "OBJECTIVES", "motion_of", "constant_speed_motion", "torque_map", "sizing_problem",
+           "size_spring"]
 
 OBJECTIVES = ("rms", "peak", "energy")
 DEFAULT_SOLVER = "CLARABEL"
@@ -74,6 +78,13 @@ class Motion:
     alpha: float = 0.0
 
     def __post_init__(self) -> None:
+        th = check_vector("theta (rad)", self.theta, min_size=3)
+        check_vector("omega (rad/s)", self.omega, size=th.size)
+        check_number("sample_time (s)", self.sample_time)
+        check_number("theta_init (rad)", self.theta_init, positive=False)
+        check_choice("branch", self.branch, (1, -1))
+        check_choice("direction", self.direction, (1, -1))
+        check_number("alpha (s^2)", self.alpha, allow_zero=True)
         th, w = np.asarray(self.theta, float), np.asarray(self.omega, float)
         if th.ndim != 1 or th.shape != w.shape or th.size < 3:
             raise ValueError(f"theta and omega must be 1-D of equal length >= 3, got "
@@ -121,8 +132,14 @@ class SizingResult:
     solve_time: float
 
 
+#: Largest torque limit (N m) accepted: far above any drive here; beyond it the conic
+#: solver's scaling breaks down (and it is most likely a unit slip).
+MAX_TORQUE_LIMIT = 1e6
+
+
 def motion_of(result) -> Motion:
     """The motion of an :class:`ams.ocp.OcpResult` (its theta, omega and settings)."""
+    check_instance("result", result, OcpResult)
     cfg = result.config
     return Motion(theta=np.asarray(result.theta, float), omega=np.asarray(result.omega, float),
                   sample_time=float(cfg["sample_time"]), theta_init=float(cfg["theta_init"]),
@@ -133,6 +150,13 @@ def motion_of(result) -> Motion:
 def constant_speed_motion(rpm: float, revolutions: float = 1.0, sample_time: float = 5e-4,
                           theta_init: float = 3.3) -> Motion:
     """A cycle at constant speed ``rpm`` over ``revolutions`` turns (theta in rad)."""
+    check_number("rpm (RPM)", rpm)
+    check_number("revolutions", revolutions)
+    check_number("sample_time (s)", sample_time)
+    check_number("theta_init (rad)", theta_init, positive=False)
+    if not 2 <= revolutions * 60.0 / rpm / sample_time <= MAX_INTERVALS:
+        raise ValueError(f"revolutions = {revolutions!r} at rpm = {rpm!r} with sample_time = "
+                         f"{sample_time!r} s must give between 2 and {MAX_INTERVALS} samples")
     w = rpm * 2 * np.pi / 60
     n = int(round(revolutions * 2 * np.pi / w / sample_time))
     t = sample_time * np.arange(n + 1)
@@ -145,6 +169,9 @@ def torque_map(motion: Motion, orders: tuple[int, ...], inertia: float,
     """``(u0, G)`` with ``u = u0 + G c`` the motor torque (N m) of every interval along
     the motion for spring coefficients c (N m; see the module doc), with the spring's
     rotor inertia held at ``inertia`` (kg m^2)."""
+    check_instance("motion", motion, Motion)
+    check_number("inertia (kg m^2)", inertia, allow_zero=True)
+    coefficient_basis(motion.theta[:1], orders)  # checks the orders
     if not (np.isfinite(inertia) and inertia >= 0):
         raise ValueError(f"inertia must be finite and >= 0 (kg m^2), got {inertia!r}")
     th, w, ts = np.asarray(motion.theta, float), np.asarray(motion.omega, float), motion.sample_time
@@ -184,6 +211,10 @@ def sizing_problem(motion: Motion, sset: SpringSet, inertia: float, objective: s
                    setup: Setup | None = None) -> SizingProblem:
     """Build (once per motion, inertia, set and objective; then reused) the DPP
     problem; parameters: torque_limit (N m), bounds (N m per order), budget (J)."""
+    check_instance("motion", motion, Motion)
+    check_instance("sset", sset, SpringSet)
+    check_number("inertia (kg m^2)", inertia, allow_zero=True)
+    check_choice("objective", objective, OBJECTIVES)
     if objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
     s = setup if setup is not None else default_setup()
@@ -259,6 +290,17 @@ def size_spring(motion: Motion, sset: SpringSet, inertia: float = 0.0, objective
     bounds (N m) replacing ``sset.amplitudes``. Raises ``ValueError`` for bad inputs and
     :class:`ConvexSolveError` (cvxpy's status) if the problem is infeasible or the
     solver fails; no number is returned then."""
+    check_instance("motion", motion, Motion)
+    check_instance("sset", sset, SpringSet)
+    check_number("inertia (kg m^2)", inertia, allow_zero=True)
+    check_choice("objective", objective, OBJECTIVES)
+    check_number("torque_limit (N m)", torque_limit, at_most=MAX_TORQUE_LIMIT)
+    if budget is not None:
+        check_number("budget (J)", budget, allow_zero=True)
+    if bounds is not None:
+        bounds = tuple(check_vector("bounds (N m)", bounds, size=len(sset.orders),
+                                    min_size=0, non_negative=True))
+    check_choice("solver", solver, cp.installed_solvers())
     s = setup if setup is not None else default_setup()
     _check("torque_limit", torque_limit, positive=True)
     if sset.budget:

@@ -42,6 +42,7 @@ import numpy as np
 from scipy import sparse
 from tqdm import tqdm
 
+from ..checks import check_choice, check_instance, check_integer, check_number, check_vector
 from ..ocp import periodic as po
 from ..params import Setup, default_setup
 from .feasible_sets import SpringSet, coefficient_basis, constraints, recover
@@ -121,6 +122,12 @@ def path_problem(config: po.PeriodicConfig, sset: SpringSet, surrogate: str = "s
     grid problem of ``config`` (see the module doc) with node bands beta_lo/hi
     (dimensionless: omega^2 / omega_mean^2 per node; default: the speed band squared
     over omega_mean^2). Torques of the problem in N m, energies in J."""
+    check_instance("config", config, po.PeriodicConfig)
+    check_instance("sset", sset, SpringSet)
+    check_choice("surrogate", surrogate, SURROGATES)
+    for name, band in (("beta_lo", beta_lo), ("beta_hi", beta_hi)):
+        if band is not None:
+            check_vector(name, band, size=config.points, non_negative=True)
     if surrogate not in SURROGATES:
         raise ValueError(f"surrogate must be one of {SURROGATES}, got {surrogate!r}")
     s = setup if setup is not None else default_setup()
@@ -186,7 +193,10 @@ def _solve_conic(prob: cp.Problem) -> tuple[str, float, float, float]:
         if str(raw.status) == "Solved":
             break
     inv[-1].solver_options = {}
-    prob.unpack_results(raw, chain, inv)
+    try:
+        prob.unpack_results(raw, chain, inv)
+    except cp.error.SolverError:  # no usable point: report the status, callers refuse it
+        return str(raw.status), np.nan, np.nan, time.perf_counter() - t0
     offset = float(inv[-1]["offset"])
     return (str(raw.status), float(raw.obj_val) + offset, float(raw.obj_val_dual) + offset,
             time.perf_counter() - t0)
@@ -202,6 +212,9 @@ def solve_bound(config: po.PeriodicConfig, sset: SpringSet, surrogate: str = "sh
     :class:`ams.convex.fixed_motion.ConvexSolveError` unless the solver
     reports "Solved" (with given bands, after retrying with bands widened by up to
     1e-4, which keeps the relaxation valid)."""
+    check_instance("config", config, po.PeriodicConfig)
+    check_instance("sset", sset, SpringSet)
+    check_choice("surrogate", surrogate, SURROGATES)
     pp = path_problem(config, sset, surrogate, beta_lo, beta_hi, setup)
     status, primal, dual, wall = _solve_conic(pp.problem)
     if status != "Solved" and beta_lo is not None and beta_hi is not None:
@@ -238,6 +251,11 @@ def tighten(config: po.PeriodicConfig, sset: SpringSet, feasible_cost: float,
     relaxed outwards by 1e-6 against solver tolerance and only accepted from a
     "Solved" solve (otherwise the node keeps its band). Returns the node bands
     (beta_lo, beta_hi)."""
+    check_instance("config", config, po.PeriodicConfig)
+    check_instance("sset", sset, SpringSet)
+    check_number("feasible_cost (N m)", feasible_cost)
+    check_number("margin (fraction)", margin)
+    check_integer("rounds", rounds, low=1, high=100)
     if not (np.isfinite(feasible_cost) and feasible_cost > 0):
         raise ValueError(f"feasible_cost must be positive and finite, got {feasible_cost!r}")
     if not margin > 0:

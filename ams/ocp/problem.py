@@ -24,6 +24,7 @@ __all__ = [
     "REFERENCE_CYCLES",
     "REFERENCE_INTERVALS",
     "REFERENCE_RPM",
+    "REFERENCE_SAMPLE_TIME",
     "OcpConfig",
     "OcpInfeasibleError",
     "OcpResult",
@@ -37,6 +38,8 @@ REFERENCE_INTERVALS = 2100
 REFERENCE_RPM = 600.0
 #: ... for 10 revolutions, i.e. 10.5 periods of the mean speed (see ``OcpConfig.n``).
 REFERENCE_CYCLES = 10.5
+#: ... at the paper's sample time (s).
+REFERENCE_SAMPLE_TIME = 5e-4
 #: Default weight of the torque-rate regulariser of Eq. 8a, in s^2 (the paper gives
 #: no value; the sensitivity section shows the results do not depend on it).
 DEFAULT_ALPHA = 1e-7
@@ -81,8 +84,9 @@ class OcpConfig:
     spring kind (:mod:`ams.spring_kinds`); design: fixed design vector p (None:
     optimise it; ignored for :class:`~ams.spring_kinds.NoSpring`); revolutions: total
     crank revolutions (Eq. 8d); sample_time: Ts (s); intervals: N (None: ``round(2100
-    (600 / rpm) (revolutions + 1/2) / 10.5)``, the paper's N = 2100 at 600 RPM and 10
-    revolutions, scaled to the same drive cycle in crank angle); torque_limit: bound
+    (600 / rpm) (revolutions + 1/2) / 10.5 (5e-4 s / Ts))``, the paper's N = 2100 at
+    600 RPM, 10 revolutions and Ts = 0.5 ms, scaled to the same drive cycle in crank
+    angle, i.e. a horizon of revolutions + 1/2 mean-speed periods); torque_limit: bound
     on abs(T_motor) (N m, Eq. 8c); alpha: regulariser weight (s^2, Eq. 8a); bounds:
     speed bounds (Eq. 8b); branch, direction: linkage assembly and rotation sense
     (+-1); amplitude_max: upper bound on the sine amplitude (N m); starts: multistart
@@ -131,8 +135,8 @@ class OcpConfig:
                                  f"(the {self.spring.name} spring's p), got {self.design!r}")
         if not 2 <= self.n <= MAX_INTERVALS:
             raise ValueError(f"the horizon N = {self.n} (from rpm = {self.rpm!r}, revolutions ="
-                             f" {self.revolutions!r}, intervals = {self.intervals!r}) must be in"
-                             f" [2, {MAX_INTERVALS}]")
+                             f" {self.revolutions!r}, sample_time = {self.sample_time!r}, "
+                             f"intervals = {self.intervals!r}) must be in [2, {MAX_INTERVALS}]")
 
     @property
     def n(self) -> int:
@@ -142,7 +146,7 @@ class OcpConfig:
         # the paper's 1.05 s at 600 RPM is the time of the revolutions at the mean
         # speed plus one half-period ramp: (revolutions + 1/2) periods
         scale = (REFERENCE_RPM / self.rpm) * (self.revolutions + 0.5) / REFERENCE_CYCLES
-        return int(round(REFERENCE_INTERVALS * scale))
+        return int(round(REFERENCE_INTERVALS * scale * REFERENCE_SAMPLE_TIME / self.sample_time))
 
     @property
     def mean_speed(self) -> float:
