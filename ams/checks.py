@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 
 __all__ = ["MAX_ORDER", "ArgumentTypeError", "check_bool", "check_choice", "check_finite",
-           "check_instance", "check_integer", "check_number", "check_vector"]
+           "check_instance", "check_integer", "check_number", "check_sequence",
+           "check_vector"]
 
 #: Largest harmonic order or pole-pair number accepted (a typo guard; far above any spring).
 MAX_ORDER = 10**6
@@ -118,3 +119,16 @@ def check_vector(name: str, value: Any, size: int | None = None, min_size: int =
         want = f"{size} entries" if size is not None else f"at least {min_size} entries"
         raise ValueError(f"{name} must be a vector of {want}, got shape {arr.shape}")
     return arr
+
+
+def check_sequence(name: str, value: Any, kind: type | tuple[type, ...],
+                   min_size: int = 1) -> list:
+    """``value`` as a list of at least ``min_size`` instances of ``kind`` (a list or
+    tuple); :class:`ArgumentTypeError` naming ``name`` otherwise."""
+    if not isinstance(value, list | tuple):
+        raise ArgumentTypeError(f"{name} must be a list or tuple, got {_show(value)}")
+    if len(value) < min_size:
+        raise ValueError(f"{name} must hold at least {min_size} entries, got {len(value)}")
+    for i, item in enumerate(value):
+        check_instance(f"{name}[{i}]", item, kind)
+    return list(value)

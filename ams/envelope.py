@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from . import cache, ocp, springs, sweep
+from .checks import check_instance, check_number, check_sequence, check_vector
 from .ocp import OcpConfig, OcpResult
 from .params import Setup
 from .spring_kinds import AdaptiveSpring, NoSpring
@@ -39,6 +40,9 @@ def adaptive_spring(unit_amplitude: float, order: int = 2) -> AdaptiveSpring:
     rotor inertia of two such units by Eq. 6 (kg m^2)."""
     springs.check_amplitude(unit_amplitude, "unit_amplitude")
     inertia = 2 * float(springs.rotor_inertia(unit_amplitude, order))
+    if inertia > 1.0:
+        raise ValueError(f"unit_amplitude = {unit_amplitude!r} N m needs a rotor of {inertia:.3g} "
+                         "kg m^2 by Eq. 6, beyond any spring of this kind (at most 1 kg m^2)")
     return AdaptiveSpring(order=order, unit_amplitude=float(unit_amplitude),
                           rotor_inertia=inertia)
 
@@ -73,6 +77,7 @@ class EnvelopeSizing:
 
 def _check_points(points: Sequence[OcpConfig], amplitudes: np.ndarray,
                   weights: np.ndarray) -> None:
+    check_sequence("points", points, OcpConfig)
     if not points or not all(isinstance(p, OcpConfig) for p in points):
         raise ValueError(f"points must be a non-empty sequence of OcpConfig, got {points!r}")
     if amplitudes.ndim != 1 or amplitudes.size < 2 or not np.all(np.isfinite(amplitudes)) \
@@ -115,8 +120,10 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
     resultant, see ``_carry_over``), keeping the better: a larger A reaches every spring
     a smaller one does, so the tabulated RMS cannot rise with A by more than what the
     larger rotor inertia costs."""
-    amps = np.asarray(amplitudes, dtype=float)
-    w = np.full(len(points), 1.0) if weights is None else np.asarray(weights, dtype=float)
+    check_sequence("points", points, OcpConfig)
+    amps = check_vector("amplitudes (N m)", amplitudes, min_size=2)
+    w = (np.full(len(points), 1.0) if weights is None
+         else check_vector("weights", weights, size=len(points), non_negative=True))
     _check_points(points, amps, w)
     w = w / w.sum()
     order = points[0].spring.main_order if points[0].spring.name == "adaptive" else 2
@@ -160,6 +167,8 @@ def knee(sizing: EnvelopeSizing, within: float = 0.01) -> float:
     """The smallest unit amplitude (N m) whose mean RMS is within ``within`` (a
     fraction) of the best mean RMS of the table, by linear interpolation between the
     tabulated amplitudes: the amplitude the envelope asks for when magnets cost."""
+    check_instance("sizing", sizing, EnvelopeSizing)
+    check_number("within (fraction)", within, at_most=1.0)
     if not 0 < within < 1:
         raise ValueError(f"within must be a fraction in (0, 1), got {within!r}")
     mean = sizing.mean_rms

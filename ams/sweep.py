@@ -42,6 +42,7 @@ from joblib import Parallel, delayed
 from tqdm import tqdm
 
 from . import cache, sweep_grid
+from .checks import check_bool, check_instance, check_sequence
 from .ocp import OcpConfig, OcpResult, as_dict
 from .params import Setup, setup_or_default
 from .sweep_grid import chain_tasks, compatible, grid, neighbours, split_chains
@@ -80,6 +81,7 @@ class Sweep:
 
 def _check_run_args(configs: Sequence[OcpConfig], jobs: int, n_chains: int | None,
                     guard_rounds: int) -> None:
+    check_sequence("configs", configs, OcpConfig)
     if not configs or not all(isinstance(c, OcpConfig) for c in configs):
         raise ValueError(f"configs must be a non-empty sequence of OcpConfig, got {configs!r}")
     for name, value in (("jobs", jobs), ("chains", n_chains), ("guard_rounds", guard_rounds)):
@@ -100,6 +102,11 @@ def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
     timing);
     ``guard``: re-solve each point from its neighbours' solutions and keep the best;
     ``recompute``: ignore cached points; ``root``: the cache folder."""
+    if setup is not None:
+        check_instance("setup", setup, Setup)
+    check_bool("guard", guard)
+    check_bool("recompute", recompute)
+    check_instance("root", root, (str, Path))
     _check_run_args(configs, jobs, chains, guard_rounds)
     t_start = time.perf_counter()
     configs = tuple(configs)

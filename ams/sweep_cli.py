@@ -18,6 +18,7 @@ from typing import Any
 
 from . import sweep
 from .cache import RESULTS
+from .checks import ArgumentTypeError, check_choice
 from .ocp import OcpConfig
 from .spring_kinds import AdaptiveSpring, NoSpring, PrototypeSpring, SineSpring
 
@@ -49,6 +50,9 @@ def parse_values(text: str, range_kind: str) -> list[float]:
     """The values of a flag: ``x``, ``x,y,...`` or ``a:b:c``; for ``range_kind``
     ``"step"`` c is the step (b included), for ``"count"`` the number of values (b
     excluded). Raises ``argparse.ArgumentTypeError`` (argparse names the flag)."""
+    if not isinstance(text, str):
+        raise ArgumentTypeError(f"text must be a string of values, got {text!r}")
+    check_choice("range_kind", range_kind, ("step", "count"))
     parts = text.split(":")
     if len(parts) == 1:
         values = [_number(t) for t in text.split(",") if t.strip()]

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .cache import canonical
+from .checks import ArgumentTypeError, check_instance, check_integer, check_sequence
 from .ocp import OcpConfig, as_dict, start_designs
 from .spring_kinds import SpringKind
 
@@ -27,6 +28,10 @@ def grid(base: OcpConfig, rpm: Sequence[float] | None = None,
     theta_init (rad) and spring kinds (None: ``base``'s): springs outermost, rpm
     innermost, the rpm running down on every second theta_init (a serpentine), so
     that each point of the list is a grid neighbour of the one before it."""
+    check_instance("base", base, OcpConfig)
+    for name, values in (("rpm", rpm), ("theta_init", theta_init), ("springs", springs)):
+        if values is not None and not isinstance(values, list | tuple | np.ndarray):
+            raise ArgumentTypeError(f"{name} must be a list or tuple, got {values!r}")
     rpm = [base.rpm] if rpm is None else [float(x) for x in rpm]
     theta = [base.theta_init] if theta_init is None else [float(x) for x in theta_init]
     kinds = [base.spring] if springs is None else list(springs)
@@ -41,6 +46,8 @@ def grid(base: OcpConfig, rpm: Sequence[float] | None = None,
 def compatible(a: OcpConfig, b: OcpConfig) -> bool:
     """True if a solution of ``a`` can warm-start ``b``: the same spring kind and both
     designs free (or both fixed)."""
+    check_instance("a", a, OcpConfig)
+    check_instance("b", b, OcpConfig)
     return a.spring == b.spring and (a.design is None) == (b.design is None)
 
 
@@ -48,6 +55,8 @@ def split_chains(configs: Sequence[OcpConfig], count: int) -> list[list[int]]:
     """The chains of point indices: the list is cut where a point cannot warm-start
     the next (:func:`compatible`), and each such run of points into ``count``
     contiguous, nearly equal chains (so that ``count`` tasks share each kind's work)."""
+    check_sequence("configs", configs, OcpConfig)
+    check_integer("count", count, low=1, high=10**6)
     runs: list[list[int]] = []
     for i in range(len(configs)):
         if runs and compatible(configs[runs[-1][-1]], configs[i]):
@@ -66,6 +75,10 @@ def chain_tasks(configs: Sequence[OcpConfig], solved: Sequence[bool],
     the seed, the last solved point before them (None: the first is solved cold).
     The largest tasks come first (points times multistart designs), so that parallel
     workers finish together; the order does not change any result."""
+    check_sequence("configs", configs, OcpConfig)
+    for name, flags in (("solved", solved), ("missing", missing)):
+        check_sequence(name, flags, (bool, np.bool_), min_size=len(configs))
+    check_integer("count", count, low=1, high=10**6)
     tasks = []
     for chain in split_chains(configs, count):
         first = next((k for k, i in enumerate(chain) if missing[i]), None)
@@ -102,6 +115,7 @@ def neighbours(configs: Sequence[OcpConfig]) -> list[list[int]]:
     rpm or in theta_init, the next value up and down along that line of the grid
     (theta_init wrapped to one turn, closing the ring when the values go round it),
     that it can warm-start (:func:`compatible`)."""
+    check_sequence("configs", configs, OcpConfig)
     rpm = np.array([c.rpm for c in configs], float)
     theta = np.mod(np.array([c.theta_init for c in configs], float), 2 * np.pi)
     rest = [_rest(c) for c in configs]

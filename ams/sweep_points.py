@@ -36,6 +36,7 @@ from . import (
     springs,
     stagewise,
 )
+from .checks import check_bool, check_instance, check_sequence
 from .ocp import OcpConfig, OcpInfeasibleError, OcpResult, OcpSolveError, as_dict
 from .params import Setup
 
@@ -104,9 +105,21 @@ def _warm_result(config: OcpConfig, prev: SolvedPoint) -> OcpResult:
     return dataclasses.replace(prev, design=np.asarray(config.design, float))
 
 
+def _check_point(config: OcpConfig | None, prev: SolvedPoint | None, setup: Setup,
+                 compile: bool, prev_name: str = "prev") -> None:
+    if config is not None:
+        check_instance("config", config, OcpConfig)
+    if prev is not None:
+        check_instance(prev_name, prev, SolvedPoint)
+    check_instance("setup", setup, Setup)
+    check_bool("compile", compile)
+
+
 def solve_point(config: OcpConfig, prev: SolvedPoint | None, setup: Setup,
                 compile: bool) -> SolvedPoint | FailedPoint:
     """Solve one point (warm from ``prev`` if given, cold if that fails)."""
+    check_instance("config", config, OcpConfig)
+    _check_point(config, prev, setup, compile)
     t0, c0 = time.perf_counter(), time.process_time()
     retry = False
     try:
@@ -145,6 +158,8 @@ def run_chain(seed: SolvedPoint | None, items: list, setup: Setup,
               compile: bool) -> list[tuple[int, SolvedPoint | FailedPoint]]:
     """Solve the missing points of one chain in order; ``items`` are (index, config,
     cached record or None); each point starts from the last solved one."""
+    _check_point(None, seed, setup, compile, "seed")
+    check_sequence("items", items, tuple, min_size=0)
     prev, out = seed, []
     for i, config, record in items:
         if record is None:
@@ -159,6 +174,9 @@ def guard_solve(config: OcpConfig, source: SolvedPoint, setup: Setup,
                 compile: bool) -> tuple[GuardCheck, SolvedPoint | None]:
     """Re-solve ``config`` warm-started from a neighbour's solution ``source``:
     the check and, if it succeeded, the solution."""
+    check_instance("config", config, OcpConfig)
+    check_instance("source", source, SolvedPoint)
+    _check_point(config, source, setup, compile, "source")
     record = solve_point(config, source, setup, compile)
     if isinstance(record, FailedPoint):
         return GuardCheck(False, None, record.status, 0, record.wall), None
@@ -168,6 +186,7 @@ def guard_solve(config: OcpConfig, source: SolvedPoint, setup: Setup,
 
 def fingerprint(result: OcpResult) -> str:
     """A short hash of a solution (design, torque and speed arrays)."""
+    check_instance("result", result, OcpResult)
     h = hashlib.sha256()
     for a in (result.design, result.torque, result.omega):
         h.update(np.ascontiguousarray(a, dtype=float).tobytes())
@@ -181,6 +200,8 @@ class PointStore:
 
     def __init__(self, setup: Setup, root: Path,
                  code: Sequence[ModuleType] = MODEL_CODE) -> None:
+        check_instance("setup", setup, Setup)
+        check_instance("root", root, (str, Path))
         self.setup, self.root, self.code = setup, Path(root), tuple(code)
 
     def _get(self, name: str, inputs: dict, kind: type):
@@ -236,4 +257,5 @@ class PointStore:
 
 def as_result(record: SolvedPoint) -> OcpResult:
     """The plain :class:`~ams.ocp.OcpResult` of a solved point."""
+    check_instance("record", record, SolvedPoint)
     return OcpResult(**{f.name: getattr(record, f.name) for f in dataclasses.fields(OcpResult)})

@@ -161,7 +161,7 @@ def test_bad_inputs_raise() -> None:
         fm.torque_map(motion, (2,), float("nan"))
     with pytest.raises(ValueError, match="objective"):
         fm.sizing_problem(motion, SINE, 0.0, "power")
-    with pytest.raises(ValueError, match="equal length"):
+    with pytest.raises(ValueError, match="omega .* 5 entries"):
         fm.Motion(theta=np.zeros(5), omega=np.zeros(4), sample_time=1e-3)
     with pytest.raises(ValueError, match="kind"):
         fsets.SpringSet("cone", (2,), (1.0,))

@@ -7,8 +7,11 @@ solve use tiny problems (two crank revolutions, a few hundred samples)."""
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
+import tempfile
 from functools import cache
+from pathlib import Path
 from typing import Any
 
 import cvxpy as cp
@@ -18,14 +21,16 @@ from fuzzing import BAD, VALUES, Entry, call, uncovered
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ams import ocp
+from ams import envelope, ocp, sweep, sweep_cli, sweep_grid, sweep_points
 from ams.convex import alternation, feasible_sets, fixed_motion, path
 from ams.ocp import periodic
+from ams.params import default_setup
 from ams.rig import controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run
-from ams.spring_kinds import AdaptiveSpring, PrototypeSpring, SineSpring
+from ams.spring_kinds import AdaptiveSpring, NoSpring, PrototypeSpring, SineSpring
 
 MODULES = (controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run,
-           alternation, feasible_sets, fixed_motion, path)
+           alternation, feasible_sets, fixed_motion, path, sweep, sweep_grid, sweep_points,
+           sweep_cli, envelope)
 #: Public callables without an entry, and why.
 EXEMPT = {
     "rig.experiment.Case": "Table 5's on/off flags of a case (booleans; the four cases are "
@@ -40,6 +45,14 @@ EXEMPT = {
     "convex.fixed_motion.SizingResult": "a result record built by size_spring()",
     "convex.path.PathBound": "a result record built by solve_bound()",
     "convex.path.PathProblem": "a record built by path_problem()",
+    "sweep.Sweep": "a result record built by sweep.run()",
+    "sweep_points.FailedPoint": "a record built by solve_point()",
+    "sweep_points.GuardCheck": "a record built by guard_solve()",
+    "sweep_points.SolvedPoint": "a record built by solve_point()",
+    "sweep_table.SweepTable": "a result record built by sweep.run()",
+    "sweep_cli.add_parser": "argparse plumbing (the flags' checks are tested in test_sweep)",
+    "sweep_cli.run_command": "argparse plumbing (the flags' checks are tested in test_sweep)",
+    "envelope.EnvelopeSizing": "a result record built by size_amplitude()",
 }
 
 TS = 1.0 / 4000.0
@@ -100,6 +113,23 @@ PERIODIC = periodic.PeriodicConfig(points=60, spring_inertia=1.5e-5, starts=1)
 @cache
 def small_codesign() -> ocp.OcpResult:
     return ocp.solve(SMALL_OCP)
+
+
+POINT = ocp.OcpConfig(rpm=600.0, revolutions=2.0, starts=1, spring=NoSpring())
+POINTS = sweep_grid.grid(POINT, rpm=(600.0, 550.0))
+SWEEP_ROOT = Path(tempfile.mkdtemp(prefix="ams_fuzz_"))
+ENVELOPE_POINT = dataclasses.replace(POINT, spring=AdaptiveSpring(2, 5.0))
+
+
+@cache
+def solved_point() -> sweep_points.SolvedPoint:
+    return sweep_points.solve_point(POINT, None, default_setup(), False)
+
+
+@cache
+def small_sizing() -> envelope.EnvelopeSizing:
+    return envelope.size_amplitude([ENVELOPE_POINT], [4.0, 6.0], root=SWEEP_ROOT,
+                                   progress=False)
 
 
 P3 = np.array([[1.0, 0.0, 0.0], [0.5, 1.0, 0.0], [0.2, 0.5, 1.0]])
@@ -229,6 +259,43 @@ TABLE: list[Entry] = [
     Entry(alternation.alternate, lambda: {"config": SMALL_OCP, "start": small_codesign(),
                                           "max_iter": 2, "tol": 1e-4},
           ("config", "start", "max_iter", "tol"), seconds=60.0),
+    # the sweep engine
+    Entry(sweep_grid.grid, {"base": POINT, "rpm": (600.0, 500.0), "theta_init": (3.3,),
+                            "springs": None}, ("base", "rpm", "theta_init", "springs")),
+    Entry(sweep_grid.compatible, {"a": POINT, "b": POINTS[1]}),
+    Entry(sweep_grid.split_chains, {"configs": POINTS, "count": 2}),
+    Entry(sweep_grid.chain_tasks, {"configs": POINTS, "solved": (True, False),
+                                   "missing": (False, True), "count": 1}),
+    Entry(sweep_grid.neighbours, {"configs": POINTS}),
+    Entry(sweep.run, {"configs": POINTS[:1], "jobs": 1, "chains": None, "guard": False,
+                      "guard_rounds": 1, "recompute": False, "root": SWEEP_ROOT,
+                      "progress": False},
+          ("configs", "jobs", "chains", "guard", "guard_rounds", "root"), seconds=60.0),
+    Entry(sweep_points.PointStore, {"setup": default_setup(), "root": SWEEP_ROOT},
+          ("setup", "root")),
+    Entry(sweep_points.solve_point, {"config": POINT, "prev": None, "setup": default_setup(),
+                                     "compile": False}, ("config", "prev", "setup", "compile"),
+          seconds=60.0),
+    Entry(sweep_points.guard_solve, lambda: {"config": POINT, "source": solved_point(),
+                                             "setup": default_setup(), "compile": False},
+          ("config", "source", "setup", "compile"), seconds=60.0),
+    Entry(sweep_points.run_chain, lambda: {"seed": solved_point(),
+                                           "items": [(0, POINTS[1], None)],
+                                           "setup": default_setup(), "compile": False},
+          ("seed", "items", "setup", "compile"), seconds=60.0),
+    Entry(sweep_points.as_result, lambda: {"record": solved_point()}),
+    Entry(sweep_points.fingerprint, lambda: {"result": sweep_points.as_result(solved_point())}),
+    # argparse reports its errors with the flag's name; the message names the text
+    Entry(sweep_cli.parse_values, {"text": "300:600:25", "range_kind": "step"},
+          names={"text": ("number", "value", "range")},
+          errors=(argparse.ArgumentTypeError,)),
+    # envelope sizing
+    Entry(envelope.adaptive_spring, {"unit_amplitude": 10.0, "order": 2}),
+    Entry(envelope.size_amplitude, {"points": [ENVELOPE_POINT], "amplitudes": (4.0, 6.0),
+                                    "weights": None, "jobs": 1, "root": SWEEP_ROOT,
+                                    "progress": False},
+          ("points", "amplitudes", "weights", "jobs", "root"), seconds=120.0),
+    Entry(envelope.knee, lambda: {"sizing": small_sizing(), "within": 0.01}),
 ]
 
 
