@@ -109,7 +109,10 @@ def test_bad_inputs_raise() -> None:
     with pytest.raises(ValueError, match="points"):
         po.PeriodicConfig(points=3, spring=NoSpring())
     with pytest.raises(ValueError, match="surrogate"):
-        path.path_problem(10, fsets.spring_set(NoSpring()), "loose")
+        path.path_problem(po.PeriodicConfig(points=50, spring=NoSpring()),
+                          fsets.spring_set(NoSpring()), "loose")
+    with pytest.raises(TypeError, match="config"):
+        path.path_problem(10, fsets.spring_set(NoSpring()))
 
 
 def test_path_terms_are_the_reduced_model() -> None:
