@@ -65,7 +65,8 @@ from .transcription import (
 __all__ = [
     "BASES", "DEFAULT_ALPHA", "IPOPT_OPTIONS", "LOWERS", "MARGIN", "MAX_INTERVALS",
     "N_ANGLE_PARAMS", "N_ANGLE_ROWS", "N_TRAPEZOID_ROWS", "RAMPS", "REFERENCE_CYCLES",
-    "REFERENCE_INTERVALS", "REFERENCE_RPM", "REFERENCE_SAMPLE_TIME", "Layout", "OcpConfig", "OcpInfeasibleError",
+    "REFERENCE_INTERVALS", "REFERENCE_RPM", "REFERENCE_SAMPLE_TIME", "Layout", "OcpConfig",
+    "OcpInfeasibleError",
     "OcpResult", "OcpSolveError", "OcpSolver", "SpeedBounds", "angle_bound_parameters",
     "angle_rows", "angle_step", "as_dict", "build_solver", "check_feasible",
     "config_from_dict", "constraint_bounds", "design_bounds", "inverse_dynamics_guess",
