@@ -253,7 +253,7 @@ TABLE: list[Entry] = [
     Entry(path.solve_bound, {"config": PERIODIC, "sset": SINE_SET, "surrogate": "shared",
                              "beta_lo": None, "beta_hi": None},
           ("config", "sset", "surrogate", "beta_lo", "beta_hi"), seconds=30.0),
-    Entry(path.tighten, {"config": PERIODIC, "sset": SINE_SET, "feasible_cost": 3.0,
+    Entry(path.tighten, {"config": dataclasses.replace(PERIODIC, points=20), "sset": SINE_SET, "feasible_cost": 3.0,
                          "margin": 1e-3, "rounds": 1},
           ("config", "sset", "feasible_cost", "margin", "rounds"), seconds=60.0),
     Entry(alternation.alternate, lambda: {"config": SMALL_OCP, "start": small_codesign(),
