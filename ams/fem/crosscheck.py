@@ -37,6 +37,7 @@ from skfem import (
 from skfem import solve as skfem_solve
 from skfem.helpers import dot, grad
 
+from ..checks import check_finite, check_instance, check_integer, check_number
 from . import assemble
 from .geometry import SpringGeometry
 from .materials import MU0
@@ -50,10 +51,20 @@ __all__ = ["MIDPOINTS", "Crosscheck", "crosscheck", "element_materials", "rel_di
 MIDPOINTS = (np.array([[0.5, 0.5, 0.0], [0.0, 0.5, 0.5]]), np.full(3, 1.0 / 6.0))
 
 
+def _check_points(name: str, value: np.ndarray) -> np.ndarray:
+    arr = check_finite(value, f"{name} (m)")
+    if arr.ndim < 2 or arr.shape[0] != 2:
+        raise ValueError(f"{name} must be a (2, n, ...) array of points, got shape {arr.shape}")
+    return arr
+
+
 def element_materials(geom: SpringGeometry, centroid: np.ndarray, alpha: float
                       ) -> tuple[np.ndarray, np.ndarray]:
     """Reluctivity (m/H) and magnet id (-1: none) of elements with ``centroid`` (2, n) in m
     (global frame), the rotor turned by ``alpha`` rad; magnets override the back iron."""
+    check_instance("geom", geom, SpringGeometry)
+    centroid = _check_points("centroid", centroid)
+    check_number("alpha (rad)", alpha, positive=False)
     r = np.hypot(centroid[0], centroid[1])
     th = np.arctan2(centroid[1], centroid[0])
     nu = np.full(r.size, 1.0 / MU0)
@@ -74,6 +85,9 @@ def element_materials(geom: SpringGeometry, centroid: np.ndarray, alpha: float
 def remanence(geom: SpringGeometry, x: np.ndarray, mag: np.ndarray, alpha: float) -> np.ndarray:
     """Remanence (T), shape (2, n_elements, n_points), at quadrature points ``x`` (2, n, q)
     in m (global frame) of elements with magnet ids ``mag``, rotor turned by ``alpha``."""
+    check_instance("geom", geom, SpringGeometry)
+    x = _check_points("x", x)
+    check_number("alpha (rad)", alpha, positive=False)
     th = np.arctan2(x[1], x[0])
     br = np.zeros_like(x)
     n_rot = len(geom.rotor.magnets)
@@ -101,6 +115,8 @@ def magnet_load(v, w):
 def skfem_problem(mesh: PolarMesh, k: int) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
     """scikit-fem's stiffness (A/Wb), load (A) and Dirichlet nodes for ``mesh`` with the
     rotor turned by ``k`` cells, in ``mesh``'s node order."""
+    check_instance("mesh", mesh, PolarMesh)
+    check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     geom = mesh.geometry
     alpha = k * mesh.cell_angle
     m = MeshTri(np.ascontiguousarray(global_xy(mesh, k).T),
@@ -116,6 +132,12 @@ def skfem_problem(mesh: PolarMesh, k: int) -> tuple[sp.csr_matrix, np.ndarray, n
 
 def rel_diff(a, b) -> float:
     """``max |a - b| / max |b|`` (-) for dense or sparse arrays."""
+    if not hasattr(a, "toarray"):
+        a = check_finite(a, "a")
+    if not hasattr(b, "toarray"):
+        b = check_finite(b, "b")
+        if not np.any(b):
+            raise ValueError("b must not be all zero (it scales the difference)")
     d = a - b
     d = d.toarray() if hasattr(d, "toarray") else np.asarray(d)
     scale = b.toarray() if hasattr(b, "toarray") else np.asarray(b)
@@ -140,6 +162,8 @@ class Crosscheck:
 def crosscheck(model: Model, angles: tuple[float, ...]) -> list[Crosscheck]:
     """Assemble and solve ``model`` (linear materials) with ``ams`` and with scikit-fem at
     each rotor angle in ``angles`` (rad, whole cells) and compare (see the module text)."""
+    check_instance("model", model, Model)
+    angles = tuple(check_finite(angles, "angles (rad)").ravel())
     if model.nonlinear:
         raise ValueError("crosscheck: model has B-H iron; expected linear materials only")
     mesh = model.mesh

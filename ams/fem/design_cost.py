@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import springs
+from ..checks import check_instance, check_integer, check_number, check_vector
 from .design_space import DesignSpace, InfeasibleDesign, make_vector, to_geometry
 from .mesh import MeshSpec, build_mesh
 from .solver import ConvergenceError, prepare
@@ -40,12 +41,15 @@ N_FEM = 36
 
 def angles(n: int = N_FEM) -> np.ndarray:
     """``n`` rotor angles (rad) over one revolution, ``2 pi k / n``."""
+    check_integer("n", n, low=2, high=10**5)
     return np.arange(n) * (2 * np.pi / n)
 
 
 def potential(torque: np.ndarray, n_fine: int = 1440) -> np.ndarray:
     """``U = -int T d theta`` (J or J/m) on ``n_fine`` angles of one revolution, from the
     trigonometric interpolant of ``torque`` sampled at :func:`angles` (its mean dropped)."""
+    torque = check_vector("torque (N m)", torque, min_size=2)
+    check_integer("n_fine", n_fine, low=2, high=10**7)
     t = np.asarray(torque, dtype=float)
     c = np.fft.rfft(t) / t.size
     k = np.arange(c.size)
@@ -59,11 +63,14 @@ def potential(torque: np.ndarray, n_fine: int = 1440) -> np.ndarray:
 
 def energy_content(torque: np.ndarray) -> float:
     """``E = max U - min U`` (J, or J/m for a 2D torque) of a sampled torque (Eq. 12)."""
+    torque = check_vector("torque (N m)", torque, min_size=2)
     return float(np.ptp(potential(torque)))
 
 
 def axial_length(wanted: np.ndarray, torque_2d: np.ndarray) -> float:
     """Eq. 12: the axial length ``l`` (m) that gives ``l T_FEM`` the energy of ``T_w``."""
+    wanted = check_vector("wanted (N m)", wanted, min_size=2)
+    torque_2d = check_vector("torque_2d (N m/m)", torque_2d, size=wanted.size)
     e = energy_content(torque_2d)
     if not e > 0:
         raise InfeasibleDesign("the candidate's torque is zero: no axial length matches")
@@ -72,6 +79,8 @@ def axial_length(wanted: np.ndarray, torque_2d: np.ndarray) -> float:
 
 def mismatch(wanted: np.ndarray, torque_2d: np.ndarray) -> tuple[float, float]:
     """Eq. 10 with Eq. 12: ``(||T_w - l T_FEM|| / ||T_w||, l)``."""
+    wanted = check_vector("wanted (N m)", wanted, min_size=2)
+    torque_2d = check_vector("torque_2d (N m/m)", torque_2d, size=wanted.size)
     w = np.asarray(wanted, dtype=float)
     length = axial_length(w, torque_2d)
     return float(np.linalg.norm(w - length * np.asarray(torque_2d)) / np.linalg.norm(w)), length
@@ -79,17 +88,23 @@ def mismatch(wanted: np.ndarray, torque_2d: np.ndarray) -> tuple[float, float]:
 
 def torque_match(wanted: np.ndarray, torque_2d: np.ndarray) -> float:
     """The torque match in % (module docstring)."""
+    wanted = check_vector("wanted (N m)", wanted, min_size=2)
+    torque_2d = check_vector("torque_2d (N m/m)", torque_2d, size=wanted.size)
     return 100.0 * max(0.0, 1.0 - mismatch(wanted, torque_2d)[0])
 
 
 def wanted_sine(amplitude: float = 10.0, order: int = 2, n: int = N_FEM) -> np.ndarray:
     """The paper's wanted profile: ``A sin(n theta)`` (N m) at :func:`angles` (Sec. 4.1)."""
+    check_number("amplitude (N m)", amplitude)
+    check_integer("order", order, low=1, high=1000)
+    check_integer("n", n, low=2, high=10**5)
     return np.asarray(springs.sine_unit_torque(angles(n), amplitude, order))
 
 
 def features(wanted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Zero crossings of the wanted torque (rad): attractors (``dT/dtheta < 0``, stable) and
     repellers (``dT/dtheta > 0``), located on the trigonometric interpolant."""
+    wanted = check_vector("wanted (N m)", wanted, min_size=2)
     th = np.arange(1440) * (2 * np.pi / 1440)
     c = np.fft.rfft(np.asarray(wanted, dtype=float)) / len(wanted)
     k = np.arange(c.size)
@@ -107,6 +122,7 @@ def features(wanted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def space_for(wanted: np.ndarray, **kw) -> DesignSpace:
     """Eq. 11: a design space with ``N_A + N_R`` magnets per ring, nominal centres on the
     wanted profile's first repeller (``kw`` passes on to :class:`DesignSpace`)."""
+    wanted = check_vector("wanted (N m)", wanted, min_size=2)
     att, rep = features(wanted)
     n = att.size + rep.size
     if n < 2:
@@ -119,6 +135,8 @@ def smart_start(space: DesignSpace, wanted: np.ndarray) -> np.ndarray:
     repellers (shifts onto the zero crossings), alternating polarity on the stator and the
     opposite on the rotor (each pair repels at ``theta = 0``, a repeller), nominal coverage
     0.8 and the largest thickness (the sizing law asks for more magnet than fits)."""
+    check_instance("space", space, DesignSpace)
+    wanted = check_vector("wanted (N m)", wanted, min_size=2)
     att, rep = features(wanted)
     z = np.sort(np.concatenate([att, rep]))
     nominal = space.base + np.arange(space.n_magnets) * space.pitch
@@ -133,12 +151,15 @@ def smart_start(space: DesignSpace, wanted: np.ndarray) -> np.ndarray:
 def symmetric_start(space: DesignSpace) -> np.ndarray:
     """A fully symmetric start, blind to the profile: equal magnets (coverage 0.6, mid
     thickness) evenly spaced from ``base``, alternating polarity on both rings alike."""
+    check_instance("space", space, DesignSpace)
     alt = np.arange(space.n_magnets) % 2
     return make_vector(space, alt, 0.6, 0.5 * sum(space.thickness), 0.0)
 
 
 def random_start(space: DesignSpace, seed: int) -> np.ndarray:
     """A random feasible vector (uniform in the bounds, redrawn until feasible)."""
+    check_instance("space", space, DesignSpace)
+    seed = check_integer("seed", seed, low=0, high=2**63)
     rng = np.random.default_rng(seed)
     lo, hi = space.bounds()
     for _ in range(1000):
@@ -172,6 +193,11 @@ def evaluate(space: DesignSpace, wanted: np.ndarray, x: np.ndarray,
     """Map ``x`` to a geometry, mesh it, solve the ``len(wanted)`` angles warm-started and
     score it. Never raises for a bad candidate: infeasible or failed ones come back with
     ``mismatch = inf`` and the reason (a black box must not throw)."""
+    check_instance("space", space, DesignSpace)
+    wanted = check_vector("wanted (N m)", wanted, min_size=2)
+    x = check_vector("x", x, size=space.size)
+    check_instance("spec", spec, MeshSpec)
+    check_number("tol (-)", tol)
     t0 = time.perf_counter()
     xt = tuple(float(v) for v in x)
     try:

@@ -35,6 +35,7 @@ from scipy.optimize import minimize
 from tqdm import tqdm
 
 from .. import cache
+from ..checks import check_bool, check_instance, check_integer, check_number, check_vector
 from . import (
     assemble,
     design_cost,
@@ -48,6 +49,7 @@ from . import (
 )
 from .design_cost import DESIGN_MESH, DESIGN_TOL, Evaluation, evaluate
 from .design_space import DesignSpace
+from .design_space import check_vector as check_design
 from .mesh import MeshSpec
 
 #: Modules whose source is part of every evaluation-log key.
@@ -93,6 +95,13 @@ class Evaluator:
     def __init__(self, space: DesignSpace, wanted: np.ndarray, spec: MeshSpec = DESIGN_MESH,
                  tol: float = DESIGN_TOL, n_jobs: int = 2, log: bool = True,
                  fresh: bool = False, progress: str | None = None):
+        check_instance("space", space, DesignSpace)
+        wanted = check_vector("wanted (N m)", wanted, min_size=2)
+        check_instance("spec", spec, MeshSpec)
+        check_number("tol (-)", tol)
+        check_integer("n_jobs", n_jobs, low=1, high=1024)
+        check_bool("log", log)
+        check_bool("fresh", fresh)
         self.space, self.wanted, self.spec, self.tol = space, np.asarray(wanted), spec, tol
         self.n_jobs = n_jobs
         self.seen: dict[str, Evaluation] = {}
@@ -186,6 +195,13 @@ def run_nomad(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
     ``max_seconds`` of wall time or NOMAD's own convergence. ``spec`` and ``tol``: mesh and
     Newton tolerance of every evaluation; ``log``: use the evaluation log (``fresh``:
     start it anew)."""
+    check_instance("space", space, DesignSpace)
+    x0 = check_vector("x0", x0, size=space.size)
+    check_design(space, x0)  # NOMAD crashes (segfault) on a start outside the bounds
+    check_integer("max_evals", max_evals, low=1, high=10**7)
+    check_number("max_seconds (s)", max_seconds, at_most=1e6)
+    check_integer("seed", seed, low=0, high=2**31)
+    check_integer("n_jobs", n_jobs, low=1, high=1024)
     import PyNomad
 
     lo, hi = space.bounds()
@@ -227,6 +243,11 @@ def run_scipy(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
               tol: float = DESIGN_TOL) -> SearchResult:
     """SciPy's bounded Powell search over the continuous entries from ``x0``, polarities
     fixed (module docstring); stops after ``max_evals`` evaluations or ``max_seconds``."""
+    check_instance("space", space, DesignSpace)
+    x0 = check_vector("x0", x0, size=space.size)
+    check_design(space, x0)
+    check_integer("max_evals", max_evals, low=1, high=10**7)
+    check_number("max_seconds (s)", max_seconds, at_most=1e6)
     x0 = np.asarray(x0, dtype=float)
     lo, hi = space.bounds()
     cont = np.array([k == "R" for k in space.kinds()])

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..checks import check_finite, check_instance, check_integer, check_number
+from ..checks import check_vector as check_vector_of
 from .geometry import TWO_PI, Magnet, Part, SpringGeometry
 from .materials import Material, load_bh_curve
 
@@ -60,10 +62,16 @@ class Envelope:
     sink: float = 0.0
 
     def __post_init__(self) -> None:
+        for name in ("rotor_r_in", "rotor_iron_r", "rotor_r_out", "stator_r_in", "stator_iron_r",
+                     "stator_r_out"):
+            check_number(f"{name} (m)", getattr(self, name))
+        check_number("sink (m)", self.sink, allow_zero=True)
         r = (self.rotor_r_in, self.rotor_iron_r, self.rotor_r_out, self.stator_r_in,
              self.stator_iron_r, self.stator_r_out)
         if not all(np.isfinite(r)) or not all(a < b for a, b in zip(r[:-1], r[1:], strict=True)):
-            raise ValueError(f"envelope radii must be finite and increasing (m), got {r}")
+            raise ValueError(f"envelope radii must increase, rotor_r_in < rotor_iron_r < "
+                             f"rotor_r_out < stator_r_in < stator_iron_r < stator_r_out (m), "
+                             f"got {r}")
         if not (np.isfinite(self.sink) and self.sink >= 0):
             raise ValueError(f"sink depth must be >= 0 m, got {self.sink}")
 
@@ -90,6 +98,15 @@ class DesignSpace:
     iron: Material | None = None
 
     def __post_init__(self) -> None:
+        check_integer("n_magnets", self.n_magnets, low=2, high=1000)
+        check_number("base (rad)", self.base, positive=False)
+        check_instance("envelope", self.envelope, Envelope)
+        for name in ("coverage", "thickness", "shift"):
+            lo, hi = check_vector_of(f"{name} (bounds)", getattr(self, name), size=2)
+            if not lo <= hi:
+                raise ValueError(f"{name} must be (lower, upper) with lower <= upper, got "
+                                 f"{getattr(self, name)!r}")
+        check_number("min_gap (rad)", self.min_gap, allow_zero=True)
         if int(self.n_magnets) != self.n_magnets or self.n_magnets < 2:
             raise ValueError(f"n_magnets must be an integer >= 2, got {self.n_magnets}")
         if self.thickness[1] > self.envelope.max_thickness + 1e-12:
@@ -147,6 +164,8 @@ def _fields(space: DesignSpace, x: np.ndarray) -> dict[str, np.ndarray]:
 
 def check_vector(space: DesignSpace, x: np.ndarray) -> np.ndarray:
     """``x`` as a float array, or :class:`InfeasibleDesign` naming the first bad entry."""
+    check_instance("space", space, DesignSpace)
+    x = check_vector_of("x", x)
     x = np.asarray(x, dtype=float)
     if x.shape != (space.size,):
         raise InfeasibleDesign(f"design vector must have {space.size} entries, got "
@@ -170,6 +189,8 @@ def to_geometry(space: DesignSpace, x: np.ndarray) -> SpringGeometry:
     Raises :class:`InfeasibleDesign` (with the reason) for a vector out of bounds, for
     overlapping neighbours, or for neighbours closer than ``space.min_gap``.
     """
+    check_instance("space", space, DesignSpace)
+    x = check_vector_of("x", x)
     x = check_vector(space, x)
     fv = _fields(space, x)
     env = space.envelope
@@ -207,6 +228,8 @@ def to_geometry(space: DesignSpace, x: np.ndarray) -> SpringGeometry:
 
 def from_geometry(space: DesignSpace, geometry: SpringGeometry) -> np.ndarray:
     """The design vector of a geometry made by :func:`to_geometry` (its inverse)."""
+    check_instance("space", space, DesignSpace)
+    check_instance("geometry", geometry, SpringGeometry)
     out = []
     for k, part in enumerate((geometry.rotor, geometry.stator)):
         if len(part.magnets) != space.n_magnets:
@@ -222,6 +245,14 @@ def from_geometry(space: DesignSpace, geometry: SpringGeometry) -> np.ndarray:
 def make_vector(space: DesignSpace, polarity, coverage, thickness, shift) -> np.ndarray:
     """A design vector from per-field values, each a scalar, a (N,) array for both rings or a
     (2, N) array (row 0 rotor, row 1 stator)."""
+    check_instance("space", space, DesignSpace)
+    for name, value in (("polarity", polarity), ("coverage", coverage), ("thickness", thickness),
+                        ("shift", shift)):
+        shape = check_finite(value, name).shape
+        if len(shape) > 2 or any(a not in (1, b) for a, b in
+                                 zip(shape[::-1], (space.n_magnets, 2), strict=False)):
+            raise ValueError(f"{name} must broadcast to (2, {space.n_magnets}) (rotor, stator), "
+                             f"got shape {shape}")
     n = space.n_magnets
     v = np.empty((2, n, 4))
     for j, val in enumerate((polarity, coverage, thickness, shift)):
@@ -231,6 +262,7 @@ def make_vector(space: DesignSpace, polarity, coverage, thickness, shift) -> np.
 
 def magnet_area(geometry: SpringGeometry) -> float:
     """Cross-section of all magnets (m^2)."""
+    check_instance("geometry", geometry, SpringGeometry)
     return float(sum(0.5 * m.arc * (m.r_out**2 - m.r_in**2) for m in geometry.magnets()))
 
 

@@ -12,6 +12,7 @@ import numpy as np
 from matplotlib.patches import Wedge
 from matplotlib.tri import Triangulation
 
+from ..checks import check_bool, check_instance, check_integer
 from .geometry import SpringGeometry
 
 IRON_COLOR = "0.72"
@@ -22,6 +23,9 @@ def draw_geometry(ax: plt.Axes, geometry: SpringGeometry, filled: bool = True,
                   arrows: bool = True) -> None:
     """Draw ``geometry`` into ``ax`` (mm): irons grey, magnets red (magnetised outward) or
     blue (inward) with arrows; ``filled=False`` draws outlines only."""
+    check_instance("geometry", geometry, SpringGeometry)
+    check_bool("filled", filled)
+    check_bool("arrows", arrows)
     kw = {"lw": 0.8, "ec": "k"}
     for part in (geometry.rotor, geometry.stator):
         if part.iron is not None:
@@ -55,6 +59,11 @@ def draw_field(ax: plt.Axes, picture: dict, n_lines: int = 24) -> object:
     """``|B|`` colour map and flux lines of a field ``picture`` (keys ``xy``, ``tri``, ``b``,
     ``a``, ``geometry``, as from ``ams.results.component_design.field_picture``); returns
     the colour map's mappable (for a colour bar)."""
+    check_instance("picture", picture, dict)
+    missing = {"xy", "tri", "b", "a", "geometry"} - picture.keys()
+    if missing:
+        raise ValueError(f"picture lacks the keys {sorted(missing)}")
+    check_integer("n_lines", n_lines, low=1, high=1000)
     xy = 1e3 * np.asarray(picture["xy"])
     tri = Triangulation(xy[:, 0], xy[:, 1], picture["tri"])
     pc = ax.tripcolor(tri, facecolors=picture["b"], cmap="magma", vmin=0.0,

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..checks import check_finite, check_instance, check_integer, check_number, check_sequence
 from .geometry import Magnet, Part, SpringGeometry, unique_radii
 from .materials import MU0, BHCurve, LinearMaterial
 
@@ -70,6 +71,7 @@ def _annulus_mu(part: Part, r1: float, r2: float) -> tuple[float, tuple[Magnet, 
 
 def annuli(geometry: SpringGeometry) -> Annuli:
     """Split ``geometry`` into annuli of uniform permeability (``ValueError`` if it can't)."""
+    check_instance("geometry", geometry, SpringGeometry)
     rot, sta = geometry.rotor, geometry.stator
     radii = unique_radii(list(rot.breakpoints()) + list(sta.breakpoints()))
     mu, rm, sm = [], [], []
@@ -105,6 +107,8 @@ def source_coefficients(mags: tuple[Magnet, ...], k: np.ndarray) -> tuple[np.nda
     (``s`` from :attr:`~ams.fem.geometry.Magnet.slope`), so both components are sums of
     exponentials.
     """
+    check_sequence("mags", mags, Magnet, min_size=0)
+    k = check_finite(k, "k (harmonic orders)")
     br = np.zeros(k.shape, dtype=complex)
     bt = np.zeros(k.shape, dtype=complex)
     for m in mags:
@@ -146,6 +150,17 @@ def _particular(k: np.ndarray, s: np.ndarray, r: float | np.ndarray):
 def solve_harmonics(radii: np.ndarray, mu_r: np.ndarray, br_k: np.ndarray, bt_k: np.ndarray,
                     k: np.ndarray) -> HarmonicSolution:
     """Solve the interface system for harmonics ``k >= 1`` (K,), sources (K, m) in T."""
+    radii = check_finite(radii, "radii (m)", non_negative=True)
+    mu_r = check_finite(mu_r, "mu_r (-)")
+    k = check_finite(k, "k (harmonic orders)")
+    if np.any(mu_r <= 0):
+        raise ValueError(f"mu_r must be positive, got {mu_r!r}")
+    if radii.ndim != 1 or radii.size < 2 or radii[0] <= 0 or np.any(np.diff(radii) <= 0) \
+            or mu_r.shape != (radii.size - 1,):
+        raise ValueError(f"radii must be positive and increasing with one mu_r per annulus, "
+                         f"got radii {radii!r} and mu_r {mu_r!r}")
+    if k.ndim != 1 or k.size == 0 or np.any(k < 1):
+        raise ValueError(f"k must be harmonic orders >= 1, got {k!r}")
     m = mu_r.size
     nu = 1.0 / (MU0 * mu_r)
     s = 1j * k[:, None] * br_k - bt_k
@@ -189,6 +204,10 @@ def solve_harmonics(radii: np.ndarray, mu_r: np.ndarray, br_k: np.ndarray, bt_k:
 
 def potential_coefficients(sol: HarmonicSolution, r: float) -> tuple[np.ndarray, np.ndarray]:
     """``A_k(r)`` (Wb/m) and ``A_k'(r)`` (T) for all harmonics at radius ``r`` (m)."""
+    check_instance("sol", sol, HarmonicSolution)
+    check_number("r (m)", r, at_most=float(sol.radii[-1]))
+    if r < sol.radii[0]:
+        raise ValueError(f"r must lie in the annuli {sol.radii[0]}..{sol.radii[-1]} m, got {r!r}")
     j = int(np.clip(np.searchsorted(sol.radii, r) - 1, 0, sol.radii.size - 2))
     kf = sol.k.astype(float)
     u = (r / sol.radii[j + 1]) ** kf
@@ -213,6 +232,8 @@ def exact_solution(geometry: SpringGeometry, n_harmonics: int = 600) -> ExactSpr
 
     The ``k = 0`` (rotationally symmetric) part carries no torque and is omitted.
     """
+    check_instance("geometry", geometry, SpringGeometry)
+    check_integer("n_harmonics", n_harmonics, low=1, high=10**5)
     ann = annuli(geometry)
     k = np.arange(1, n_harmonics + 1)
     m = ann.mu_r.size
@@ -230,6 +251,10 @@ def exact_solution(geometry: SpringGeometry, n_harmonics: int = 600) -> ExactSpr
 def exact_torque(exact: ExactSpring, angles: np.ndarray, radius: float | None = None) -> np.ndarray:
     """Exact torque on the rotor (N m/m) at rotor ``angles`` (rad), from the Maxwell stress
     on the circle ``radius`` (m; default mid air gap)."""
+    check_instance("exact", exact, ExactSpring)
+    angles = check_finite(angles, "angles (rad)")
+    if radius is not None:
+        check_number("radius (m)", radius)
     g1, g2 = exact.geometry.gap
     r = 0.5 * (g1 + g2) if radius is None else float(radius)
     if not g1 < r < g2:
@@ -250,6 +275,15 @@ def exact_flux_density(exact: ExactSpring, angle: float, r: np.ndarray,
     """Exact ``(B_r, B_theta)`` (T) at points ``(r, theta)`` (m, rad; global frame) with the
     rotor turned by ``angle`` (rad); the ``k = 0`` part is omitted (it vanishes for
     alternating magnets)."""
+    check_instance("exact", exact, ExactSpring)
+    check_number("angle (rad)", angle, positive=False)
+    r = check_finite(r, "r (m)", non_negative=True)
+    theta = check_finite(theta, "theta (rad)")
+    if r.shape != theta.shape:
+        raise ValueError(f"r and theta must have one shape, got {r.shape} and {theta.shape}")
+    outer = exact.geometry.stator.r_out
+    if np.any(r > outer):
+        raise ValueError(f"r must lie inside the spring (at most {outer} m), got {r!r}")
     r = np.asarray(r, dtype=float)
     theta = np.asarray(theta, dtype=float)
     k = exact.rotor.k.astype(float)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..checks import check_finite, check_instance, check_number
 from .geometry import TWO_PI, Part, SpringGeometry
 from .materials import MU0, BHCurve, LinearMaterial
 
@@ -63,6 +64,10 @@ def femm_script(geometry: SpringGeometry, depth: float, angles: np.ndarray,
                 mesh_size: float = 0.5e-3) -> str:
     """The FEMM Lua script (module docstring) for ``geometry`` at axial ``depth`` (m), rotor
     angles ``angles`` (rad, increasing), mesh size ``mesh_size`` (m) in the regions."""
+    check_instance("geometry", geometry, SpringGeometry)
+    check_number("depth (m)", depth)
+    angles = check_finite(angles, "angles (rad)")
+    check_number("mesh_size (m)", mesh_size)
     if not np.isfinite(depth) or depth <= 0:
         raise ValueError(f"depth must be > 0 m, got {depth}")
     angles = np.asarray(angles, dtype=float)

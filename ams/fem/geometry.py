@@ -20,6 +20,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..checks import (
+    check_bool,
+    check_instance,
+    check_integer,
+    check_number,
+    check_sequence,
+    check_vector,
+)
 from .materials import AIR, BHCurve, LinearMaterial, MagnetMaterial, Material, load_magnet
 
 PATTERNS = ("radial", "parallel", "halbach")
@@ -54,6 +62,9 @@ class Magnet:
     material: MagnetMaterial = field(default_factory=magnet_42h)
 
     def __post_init__(self) -> None:
+        for name in ("center", "arc", "r_in", "r_out", "direction", "twist"):
+            check_number(f"{name} (m or rad)", getattr(self, name), positive=False)
+        check_instance("material", self.material, MagnetMaterial)
         for name in ("center", "arc", "r_in", "r_out", "direction", "twist"):
             value = getattr(self, name)
             if not isinstance(value, int | float | np.floating | np.integer) or not np.isfinite(
@@ -117,6 +128,11 @@ class Part:
     iron_r_out: float = 0.0
 
     def __post_init__(self) -> None:
+        for name in ("r_in", "r_out", "iron_r_in", "iron_r_out"):
+            check_number(f"{name} (m)", getattr(self, name), allow_zero=True)
+        check_sequence("magnets", self.magnets, Magnet, min_size=0)
+        if self.iron is not None:
+            check_instance("iron", self.iron, (LinearMaterial, BHCurve))
         object.__setattr__(self, "magnets", tuple(self.magnets))
         for name in ("r_in", "r_out", "iron_r_in", "iron_r_out"):
             if not np.isfinite(getattr(self, name)):
@@ -130,7 +146,8 @@ class Part:
                 raise ValueError(f"iron must be a LinearMaterial or BHCurve, got {self.iron!r}")
             if not (self.r_in <= self.iron_r_in < self.iron_r_out <= self.r_out):
                 raise ValueError(
-                    f"back iron {self.iron_r_in}..{self.iron_r_out} m is out of order or "
+                    f"back iron iron_r_in..iron_r_out = {self.iron_r_in}..{self.iron_r_out} m "
+                    "is out of order or "
                     f"outside its ring {self.r_in}..{self.r_out} m"
                 )
         for i, m in enumerate(self.magnets):
@@ -167,6 +184,8 @@ class SpringGeometry:
     stator: Part
 
     def __post_init__(self) -> None:
+        check_instance("rotor", self.rotor, Part)
+        check_instance("stator", self.stator, Part)
         if not self.rotor.r_out < self.stator.r_in:
             raise ValueError(
                 f"rings overlap: rotor outer radius {self.rotor.r_out} m must be below the "
@@ -192,6 +211,7 @@ class SpringGeometry:
 
 def unique_radii(r: list[float]) -> np.ndarray:
     """The radii (m) ``r`` sorted, with those closer than 1e-12 (relative) merged."""
+    r = list(check_vector("r (m)", r, non_negative=True))
     r = np.sort(np.asarray(r, dtype=float))
     keep = np.concatenate([[True], np.diff(r) > 1e-12 * max(r[-1], 1.0)])
     return r[keep]
@@ -224,6 +244,13 @@ def pole_magnets(
     magnetised outward for even ``i``, inward for odd ``i`` (radially or, with
     ``pattern="parallel"``, along its centre line).
     """
+    check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
+    check_number("pole_arc (fraction of the pole pitch)", pole_arc, at_most=1.0)
+    check_number("r_in (m)", r_in, allow_zero=True)
+    check_number("r_out (m)", r_out)
+    check_number("offset (rad)", offset, positive=False)
+    if material is not None:
+        check_instance("material", material, MagnetMaterial)
     if n_pole_pairs < 1 or int(n_pole_pairs) != n_pole_pairs:
         raise ValueError(f"n_pole_pairs must be a positive integer, got {n_pole_pairs}")
     if not 0.0 < pole_arc <= 1.0:
@@ -252,6 +279,14 @@ def halbach_magnets(
     ``(1 - p) t_i`` (``outward``: the strong field is outside the ring, as a spring's rotor
     needs) or ``(1 + p) t_i`` (inside), ``p = n_pole_pairs``; the segments fill the ring.
     """
+    check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
+    check_integer("segments_per_pole", segments_per_pole, low=1, high=1000)
+    check_number("r_in (m)", r_in, allow_zero=True)
+    check_number("r_out (m)", r_out)
+    check_bool("outward", outward)
+    check_number("offset (rad)", offset, positive=False)
+    if material is not None:
+        check_instance("material", material, MagnetMaterial)
     n = 2 * n_pole_pairs * segments_per_pole
     mat = material if material is not None else magnet_42h()
     p = -n_pole_pairs if outward else n_pole_pairs
@@ -279,6 +314,13 @@ def reference_spring(
     then fills the ring up to the air gap between the magnets (iron pole shoes, as in the
     paper's prototype, Sec. 4.2).
     """
+    if iron is not None:
+        check_instance("iron", iron, (LinearMaterial, BHCurve))
+    check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
+    check_number("pole_arc (fraction of the pole pitch)", pole_arc, at_most=1.0)
+    if magnet is not None:
+        check_instance("magnet", magnet, MagnetMaterial)
+    check_bool("sunk", sunk)
     mat = magnet if magnet is not None else magnet_42h()
     rot_mag = pole_magnets(n_pole_pairs, pole_arc, 0.024, 0.030, 0.0, "radial", mat)
     sta_mag = pole_magnets(n_pole_pairs, pole_arc, 0.031, 0.037, 0.0, "radial", mat)

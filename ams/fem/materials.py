@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from ..checks import check_instance, check_number, check_vector
 from ..params import DATA
 
 __all__ = [
@@ -48,6 +49,8 @@ class LinearMaterial:
     mu_r: float
 
     def __post_init__(self) -> None:
+        check_instance("name", self.name, str)
+        check_number("mu_r (-)", self.mu_r)
         if not np.isfinite(self.mu_r) or self.mu_r <= 0:
             raise ValueError(f"material {self.name!r}: non-positive permeability mu_r={self.mu_r}")
 
@@ -62,6 +65,13 @@ class MagnetMaterial:
     source: str = ""
 
     def __post_init__(self) -> None:
+        check_instance("name", self.name, str)
+        check_number("br (remanence, T)", self.br, allow_zero=True)
+        if self.br > 3.0:
+            raise ValueError(f"br (remanence) = {self.br!r} is not in tesla (no magnet "
+                             "exceeds 3 T)")
+        check_number("mu_r (-)", self.mu_r)
+        check_instance("source", self.source, str)
         if not np.isfinite(self.mu_r) or self.mu_r <= 0:
             raise ValueError(f"magnet {self.name!r}: non-positive permeability mu_r={self.mu_r}")
         if not np.isfinite(self.br) or self.br < 0:
@@ -82,6 +92,10 @@ class BHCurve:
     source: str = ""
 
     def __post_init__(self) -> None:
+        check_instance("name", self.name, str)
+        b = check_vector("b (T)", self.b, min_size=3, non_negative=True)
+        check_vector("h (A/m)", self.h, size=b.size, non_negative=True)
+        check_instance("source", self.source, str)
         b = np.asarray(self.b, dtype=float)
         h = np.asarray(self.h, dtype=float)
         if b.ndim != 1 or b.shape != h.shape or b.size < 3:
@@ -91,7 +105,8 @@ class BHCurve:
         if np.any(np.diff(b) <= 0) or np.any(np.diff(h) <= 0):
             bad = int(np.flatnonzero((np.diff(b) <= 0) | (np.diff(h) <= 0))[0])
             raise ValueError(
-                f"B-H curve {self.name!r} is not monotone between points {bad} and {bad + 1}: "
+                f"B-H curve {self.name!r}: b and h must increase; not so between points {bad} "
+                f"and {bad + 1}: "
                 f"(B, H) = ({b[bad]}, {h[bad]}) -> ({b[bad + 1]}, {h[bad + 1]})"
             )
         slope = np.diff(b) / np.diff(h)
@@ -110,6 +125,7 @@ AIR = LinearMaterial("air", 1.0)
 
 def linear_iron(mu_r: float = 1000.0) -> LinearMaterial:
     """A linear soft iron of relative permeability ``mu_r`` (default 1000)."""
+    check_number("mu_r (-)", mu_r)
     return LinearMaterial(f"linear iron (mu_r={mu_r:g})", float(mu_r))
 
 
@@ -250,6 +266,7 @@ def reluctivity(curve: BHCurve) -> Reluctivity:
     :data:`MU0_UNDERSHOOT` below ``mu0`` raises ``ValueError``. (The table's own secant slopes
     are checked strictly by :class:`BHCurve`.)
     """
+    check_instance("curve", curve, BHCurve)
     b = np.asarray(curve.b, dtype=float)
     h = np.asarray(curve.h, dtype=float)
     pchip = PchipInterpolator(np.concatenate([-b[:0:-1], b]), np.concatenate([-h[:0:-1], h]))

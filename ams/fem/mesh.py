@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..checks import check_instance, check_integer, check_number
 from .geometry import TWO_PI, Part, SpringGeometry
 
 __all__ = [
@@ -43,6 +44,10 @@ class MeshSpec:
     n_gap: int = 4
 
     def __post_init__(self) -> None:
+        check_integer("n_theta", self.n_theta, low=12, high=10**5)
+        check_number("h_r (m)", self.h_r)
+        check_number("grading (m per m)", self.grading, allow_zero=True)
+        check_integer("n_gap", self.n_gap, low=3, high=1000)
         if int(self.n_theta) != self.n_theta or self.n_theta < 12:
             raise ValueError(f"n_theta must be an integer >= 12, got {self.n_theta}")
         if not self.h_r > 0:
@@ -119,6 +124,8 @@ def rotation_steps(mesh: PolarMesh, angle: float) -> int:
     Raises ``ValueError`` if ``angle`` is not a multiple of ``2 pi / n_theta`` (to 1e-9 of
     a cell): the sliding band represents only those angles exactly.
     """
+    check_instance("mesh", mesh, PolarMesh)
+    check_number("angle (rad)", angle, positive=False)
     steps = float(angle) / mesh.cell_angle
     k = round(steps)
     if not np.isfinite(steps) or abs(steps - k) > 1e-9 * max(1.0, abs(steps)):
@@ -132,6 +139,8 @@ def rotation_steps(mesh: PolarMesh, angle: float) -> int:
 
 def triangles(mesh: PolarMesh, k: int) -> np.ndarray:
     """Triangle node ids with the rotor turned by ``k`` cells: the band's rotor nodes shift."""
+    check_instance("mesh", mesh, PolarMesh)
+    check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     tri = mesh.tri.copy()
     n = mesh.n_theta
     band = mesh.side == BAND
@@ -145,6 +154,8 @@ def triangles(mesh: PolarMesh, k: int) -> np.ndarray:
 
 def global_xy(mesh: PolarMesh, k: int) -> np.ndarray:
     """Node coordinates (m) in the global frame with the rotor turned by ``k`` cells."""
+    check_instance("mesh", mesh, PolarMesh)
+    check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     xy = mesh.xy.copy()
     nr = mesh.n_rotor_rings * mesh.n_theta
     a = k * mesh.cell_angle
@@ -212,6 +223,9 @@ def build_mesh(geometry: SpringGeometry, spec: MeshSpec | None = None) -> PolarM
 
     Raises ``ValueError`` if two magnet edges fall into one angular cell.
     """
+    check_instance("geometry", geometry, SpringGeometry)
+    if spec is not None:
+        check_instance("spec", spec, MeshSpec)
     spec = spec if spec is not None else MeshSpec()
     n = spec.n_theta
     rot, sta = geometry.rotor, geometry.stator

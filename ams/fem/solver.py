@@ -21,6 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
+from ..checks import check_finite, check_instance, check_integer, check_number
 from . import assemble
 from .materials import MU0, BHCurve, LinearMaterial, Reluctivity, reluctivity
 from .mesh import BAND, IRON, MAGNET, PolarMesh, rotation_steps, triangles
@@ -126,6 +127,7 @@ def _element_materials(mesh: PolarMesh):
 
 def prepare(mesh: PolarMesh) -> Model:
     """Element geometry, materials, magnet loads and the fixed sparsity pattern of ``mesh``."""
+    check_instance("mesh", mesh, PolarMesh)
     area, grad = assemble.gradients(mesh.xy, mesh.tri)
     kloc = assemble.local_stiffness(area, grad)
     nu, br, curves, curve_id = _element_materials(mesh)
@@ -201,6 +203,11 @@ def _residual(model: Model, a_nodes: np.ndarray, band_mat: sp.csr_matrix,
 
 def to_dofs(model: Model, a_nodes: np.ndarray) -> np.ndarray:
     """Nodal values (node order) -> the vector of free unknowns (the solver's order)."""
+    check_instance("model", model, Model)
+    a_nodes = check_finite(a_nodes, "a_nodes (Wb/m)")
+    if a_nodes.shape != (model.mesh.xy.shape[0],):
+        raise ValueError(f"a_nodes must have the mesh's {model.mesh.xy.shape[0]} nodes, got "
+                         f"{a_nodes.shape}")
     x = np.empty(model.n_dof)
     free = model.dof >= 0
     x[model.dof[free]] = a_nodes[free]
@@ -229,6 +236,14 @@ def solve(
     line search halves the step until the residual decreases. Raises
     :class:`ConvergenceError` (with the residual history) after ``max_iter`` iterations.
     """
+    check_instance("model", model, Model)
+    check_number("angle (rad)", angle, positive=False)
+    if a0 is not None:
+        a0 = check_finite(a0, "a0 (Wb/m)")
+        if a0.shape != (model.n_dof,):
+            raise ValueError(f"a0 must have the model's {model.n_dof} unknowns, got {a0.shape}")
+    check_number("tol (-)", tol)
+    check_integer("max_iter", max_iter, low=1, high=10**4)
     mesh = model.mesh
     k = rotation_steps(mesh, angle)
     band_mat, _ = _band_matrix(model, k)

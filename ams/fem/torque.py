@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..checks import check_bool, check_finite, check_instance, check_integer, check_number
 from .fields import grad_a
 from .materials import MU0
 from .mesh import rotation_steps
@@ -34,6 +35,8 @@ def scale_to_length(torque_per_m: np.ndarray | float, length: float) -> np.ndarr
 
     The paper's ``T_spring = l * T_FEM`` (Eq. 11), 2D end effects neglected.
     """
+    torque_per_m = check_finite(torque_per_m, "torque_per_m (N m/m)")
+    check_number("length (m)", length, allow_zero=True)
     if not np.isfinite(length) or length <= 0:
         raise ValueError(f"axial length must be > 0 m, got {length}")
     return np.asarray(torque_per_m) * length
@@ -45,9 +48,13 @@ def arkkio(model: Model, sol: Solution, layers: np.ndarray | None = None) -> flo
     ``layers`` must be contiguous layer ids inside the gap. The integrand ``r B_r B_theta``
     is averaged over the three edge midpoints of each triangle.
     """
+    check_instance("model", model, Model)
+    check_instance("sol", sol, Solution)
     mesh = model.mesh
     gap = mesh.gap_layers()
     layers = gap if layers is None else np.asarray(layers)
+    if layers.size == 0 or layers.dtype.kind not in "iu":
+        raise ValueError(f"layers must be air-gap layer numbers {gap.tolist()}, got {layers!r}")
     if not np.all(np.isin(layers, gap)) or np.any(np.diff(np.sort(layers)) != 1):
         raise ValueError(f"Arkkio layers must be contiguous air-gap layers {gap.tolist()}")
     sel = np.isin(mesh.layer, layers)
@@ -70,6 +77,11 @@ def maxwell(model: Model, sol: Solution, radius: float, n_points: int | None = N
     ``radius`` must lie strictly inside a gap layer (not on a node ring, where ``B`` jumps).
     ``n_points`` samples (default ``8 n_theta``) integrate the piecewise-constant field.
     """
+    check_instance("model", model, Model)
+    check_instance("sol", sol, Solution)
+    check_number("radius (m)", radius)
+    if n_points is not None:
+        check_integer("n_points", n_points, low=3, high=10**6)
     mesh = model.mesh
     gap = mesh.gap_layers()
     ell = int(np.searchsorted(mesh.radii, radius)) - 1
@@ -129,6 +141,11 @@ def torque_curve(model: Model, angles: np.ndarray, tol: float = 1e-6,
     ``tol`` is the Newton tolerance (relative residual); ``with_maxwell=False`` skips the
     mid-gap Maxwell-stress check (``maxwell`` is then NaN), as a design loop may.
     """
+    check_instance("model", model, Model)
+    angles = check_finite(angles, "angles (rad)")
+    check_number("tol (-)", tol)
+    check_bool("progress", progress)
+    check_bool("with_maxwell", with_maxwell)
     from tqdm import tqdm
 
     angles = np.asarray(angles, dtype=float)
