@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["MAX_ORDER", "ArgumentTypeError", "check_choice", "check_finite", "check_integer",
-           "check_number"]
+__all__ = ["MAX_ORDER", "ArgumentTypeError", "check_choice", "check_finite", "check_instance",
+           "check_integer", "check_number"]
 
 #: Largest harmonic order or pole-pair number accepted (a typo guard; far above any spring).
 MAX_ORDER = 10**6
@@ -91,3 +91,12 @@ def check_choice(name: str, value: Any, options: Collection) -> Any:
     if not ok:
         raise ValueError(f"{name} must be one of {sorted(map(str, options))}, got {_show(value)}")
     return value
+
+
+def check_instance(name: str, value: Any, expected: type | tuple[type, ...]) -> None:
+    """:class:`ArgumentTypeError` unless ``value`` is an instance of ``expected`` (a
+    settings record, a model, a result; no units)."""
+    if not isinstance(value, expected):
+        kinds = expected if isinstance(expected, tuple) else (expected,)
+        names = " or ".join(k.__name__ for k in kinds)
+        raise ArgumentTypeError(f"{name} must be a {names}, got {_show(value)}")

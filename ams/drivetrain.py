@@ -40,7 +40,7 @@ import numpy as np
 
 from . import backend as bk
 from . import linkage as lk
-from .checks import check_number
+from .checks import ArgumentTypeError, check_finite, check_instance, check_number
 from .params import Setup, setup_or_default
 from .spring_kinds import KINDS_TUPLE, SineSpring, SpringKind
 
@@ -89,6 +89,8 @@ class DrivetrainConfig:
 # ------------------------------------------------------------------------- spring
 def crank_axle_inertia(p: Any, spring: SpringKind, setup: Setup | None = None) -> Any:
     """``J_c`` in kg m^2: motor + crank + spring rotor, all on the crank axle (Table 1)."""
+    check_instance("spring", spring, KINDS_TUPLE)
+    _numbers("p", p, spring.n_design)
     s = setup_or_default(setup)
     return s.motor.inertia + s.linkage.crank_inertia + spring.inertia(p, s)
 
@@ -98,6 +100,10 @@ def linkage_angle(theta_motor: Any, config: DrivetrainConfig, theta_init: Any = 
     """``theta_linkage = theta_init + direction * theta_motor`` in rad, Eq. 8e and
     Table 2 (``theta_init`` defaults to ``config.theta_init``; pass a symbol to make it
     a parameter)."""
+    check_instance("config", config, DrivetrainConfig)
+    theta_motor = _numbers("theta_motor (rad)", theta_motor)
+    if theta_init is not None and not bk.is_symbolic(theta_init):
+        check_number("theta_init (rad)", theta_init, positive=False)
     t0 = config.theta_init if theta_init is None else theta_init
     return t0 + config.direction * theta_motor
 
@@ -107,6 +113,12 @@ def reduced_terms(theta: Any, omega: Any, p: Any, config: DrivetrainConfig,
     """Mass ``M(theta)`` (kg m^2) and the torque ``Q`` (N m) of everything but the
     motor in the reduced model, ``M domega = T_motor + Q`` (Eq. 5 reduced), at motor
     angle theta (rad) and speed omega (rad/s)."""
+    check_instance("config", config, DrivetrainConfig)
+    theta, omega = _numbers("theta (rad)", theta), _numbers("omega (rad/s)", omega)
+    if not bk.is_symbolic(theta, omega) and np.shape(theta) != np.shape(omega):
+        raise ValueError(f"theta and omega must have the same shape, got {np.shape(theta)}, "
+                         f"{np.shape(omega)}")
+    p = _numbers("p", p, config.spring.n_design)
     s = setup_or_default(setup)
     kin = lk.kinematics(linkage_angle(theta, config, theta_init), s.linkage, config.branch)
     r, dr = kin.ratio, kin.ratio_slope
@@ -121,6 +133,7 @@ def reduced_rhs(x: Any, u: Any, p: Any, config: DrivetrainConfig,
                 setup: Setup | None = None, theta_init: Any = None) -> Any:
     """Right-hand side ``(dtheta, domega)`` in (rad/s, rad/s^2) of the reduced ODE
     for ``x = (theta_motor, omega_motor)`` and motor torque u in N m (Eq. 5a)."""
+    x, u = _numbers("x", x, 2), _numbers("u (N m)", u)
     mass, q = reduced_terms(x[0], x[1], p, config, setup, theta_init)
     domega = (u + q) / mass
     if bk.is_symbolic(x, u, domega):
@@ -131,6 +144,8 @@ def reduced_rhs(x: Any, u: Any, p: Any, config: DrivetrainConfig,
 def kinetic_energy(x: Any, p: Any, config: DrivetrainConfig, setup: Setup | None = None) -> Any:
     """Kinetic energy in J, ``(J_c + J_l r^2) omega^2 / 2``, of the reduced state
     ``x = (theta_motor [rad], omega_motor [rad/s])`` (Eq. 5, Table 1 inertias)."""
+    check_instance("config", config, DrivetrainConfig)
+    x = _numbers("x", x, 2)
     s = setup_or_default(setup)
     r = lk.transmission_ratio(linkage_angle(x[0], config), s.linkage, config.branch)
     return 0.5 * (crank_axle_inertia(p, config.spring, s) + s.load.inertia * r * r) * x[1] ** 2
@@ -138,6 +153,8 @@ def kinetic_energy(x: Any, p: Any, config: DrivetrainConfig, setup: Setup | None
 
 def dissipated_power(x: Any, config: DrivetrainConfig, setup: Setup | None = None) -> Any:
     """Viscous power loss in W, ``c_c omega^2 + c_l (r omega)^2`` (Table 1)."""
+    check_instance("config", config, DrivetrainConfig)
+    x = _numbers("x", x, 2)
     s = setup_or_default(setup)
     r = lk.transmission_ratio(linkage_angle(x[0], config), s.linkage, config.branch)
     return (s.linkage.crank_damping + s.load.damping * r * r) * x[1] ** 2
@@ -156,6 +173,9 @@ def dae_expressions(x: Any, z: Any, u: Any, p: Any, config: DrivetrainConfig,
     acceleration level ``domega_rocker = direction r domega_motor + r' omega_motor^2``
     (index 1).
     """
+    check_instance("config", config, DrivetrainConfig)
+    x, z, u = _numbers("x", x, 6), _numbers("z", z, 3), _numbers("u (N m)", u)
+    p = _numbers("p", p, config.spring.n_design)
     s = setup_or_default(setup)
     th_m, w_m, w_r, th_l, th_r, th_s = (x[i] for i in range(6))
     t_link, t_rock, t_spr = z[0], z[1], z[2]
@@ -216,6 +236,8 @@ def consistent_dae_state(x_reduced: Any, config: DrivetrainConfig,
     ``theta_linkage = theta_init + direction theta_motor``, ``theta_rocker =
     psi(theta_linkage)``, ``omega_rocker = direction r omega_motor``, ``theta_spring =
     theta_motor``."""
+    check_instance("config", config, DrivetrainConfig)
+    _numbers("x_reduced", x_reduced, 2)
     s = setup_or_default(setup)
     th, w = float(x_reduced[0]), float(x_reduced[1])
     th_l = linkage_angle(th, config)
@@ -228,6 +250,9 @@ def algebraic_states(x: np.ndarray, u: float, p: Any, config: DrivetrainConfig,
     """Solve ``f_alg = 0`` (Eq. 5b) for z (3,) in N m at DAE state x (6,) and input u
     (N m);
     ``f_alg`` is linear in z, so one Newton step from z = 0 is exact."""
+    check_instance("config", config, DrivetrainConfig)
+    x, u = _numbers("x", x, 6), check_number("u (N m)", u, positive=False)
+    p = _numbers("p", p, config.spring.n_design)
     fn = model_functions(config, setup_or_default(setup))
     z0 = np.zeros(3)
     res = np.asarray(fn.f_alg(x, z0, u, np.asarray(p, float))).ravel()
@@ -256,9 +281,15 @@ def simulate_reduced(torque: np.ndarray, design: Any, config: DrivetrainConfig,
     sample); returns the states (N+1, 2) in rad, rad/s."""
     from . import sim
 
+    check_instance("config", config, DrivetrainConfig)
+    _numbers("torque (N m)", torque)
+    _numbers("design", design, config.spring.n_design)
     fn = model_functions(config, setup_or_default(setup))
-    run = sim.simulate(fn.f_red, x0, sample_time, np.asarray(torque, dtype=float)[:, None],
-                       np.asarray(design, dtype=float), substeps=substeps)
+    try:
+        run = sim.simulate(fn.f_red, x0, sample_time, np.asarray(torque, dtype=float)[:, None],
+                           np.asarray(design, dtype=float), substeps=substeps)
+    except ValueError as exc:
+        raise ValueError(f"simulate_reduced(torque, design, x0): {exc}") from exc
     return run.states
 
 
@@ -269,6 +300,13 @@ def simulate_dae(torque: np.ndarray, design: Any, config: DrivetrainConfig, samp
     torque (N m) over intervals of ``sample_time`` s;
     returns the differential states (N+1, 6) and algebraic states (N+1, 3), starting
     from the state consistent with the reduced state ``x0``."""
+    check_instance("config", config, DrivetrainConfig)
+    if np.ndim(_numbers("torque (N m)", torque)) != 1 or np.size(torque) < 1:
+        raise ValueError(f"torque must be a 1-D array of at least one sample, got {torque!r}")
+    _numbers("design", design, config.spring.n_design)
+    _numbers("x0", x0, 2)
+    check_number("sample_time (s)", sample_time)
+    check_number("tol", tol, at_most=1.0)
     s = setup_or_default(setup)
     fn = model_functions(config, s)
     x = ca.SX.sym("x", 6)
@@ -283,10 +321,28 @@ def simulate_dae(torque: np.ndarray, design: Any, config: DrivetrainConfig, samp
     xd = consistent_dae_state(x0, config, s)
     zd = algebraic_states(xd, u_all[0], p, config, s)
     xs, zs = [xd], [zd]
-    for u in u_all:
-        res = step(x0=xd, z0=zd, p=np.concatenate([[u], p]))
+    for k, u in enumerate(u_all):
+        try:
+            res = step(x0=xd, z0=zd, p=np.concatenate([[u], p]))
+        except RuntimeError as exc:
+            raise ValueError(f"IDAS failed at sample {k} (torque {u:g} N m, design {p}, x0 "
+                             f"{x0!r}, sample_time {sample_time!r} s, tol {tol!r}): inputs too "
+                             f"large or tolerance too tight") from exc
         xd = np.asarray(res["xf"]).ravel()
         zd = np.asarray(res["zf"]).ravel()
         xs.append(xd)
         zs.append(zd)
     return np.array(xs), np.array(zs)
+
+
+def _numbers(name: str, value: Any, size: int | None = None) -> Any:
+    """A numeric argument as a float array after checking it (finite; ``size`` rows if
+    given); a CasADi symbol as it is."""
+    if bk.is_symbolic(value):
+        return value
+    if isinstance(value, list | tuple) and any(isinstance(v, bool) for v in value):
+        raise ArgumentTypeError(f"{name} must be numbers, got {value!r}")
+    arr = check_finite(value, name)
+    if size is not None and arr.shape[:1] != (size,):
+        raise ValueError(f"{name} must have {size} entries, got {value!r}")
+    return arr

@@ -12,7 +12,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-from .checks import check_number
+from .checks import check_instance, check_number
 
 __all__ = ["DATA", "ROOT", "SETUP_TOML", "Linkage", "Load", "Magnet", "Motor", "Setup",
            "SpringHardware", "default_setup", "load_setup"]
@@ -169,4 +169,7 @@ def default_setup() -> Setup:
 
 def setup_or_default(setup: Setup | None) -> Setup:
     """``setup`` itself, or Table 1 as shipped (:func:`default_setup`) if it is None."""
-    return setup if setup is not None else default_setup()
+    if setup is None:
+        return default_setup()
+    check_instance("setup", setup, Setup)
+    return setup

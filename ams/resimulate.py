@@ -25,6 +25,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from . import drivetrain
+from .checks import check_instance, check_number
 from .ocp import OcpResult, config_from_dict
 from .params import Setup, setup_or_default
 
@@ -54,6 +55,9 @@ def resimulate(result: OcpResult, setup: Setup | None = None, rtol: float = 1e-1
     the one-interval runs with ``solve_ivp`` (DOP853, tolerances ``rtol``, ``atol``),
     the open-loop run from rest with :func:`ams.sim.simulate` (RK4, ``substeps`` per
     sample); see module doc."""
+    check_instance("result", result, OcpResult)
+    check_number("rtol", rtol, at_most=1.0)
+    check_number("atol", atol, at_most=1.0)
     s = setup_or_default(setup)
     cfg = config_from_dict(result.config)
     dconf = cfg.drivetrain()

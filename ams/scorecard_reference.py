@@ -11,9 +11,11 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
+from .checks import ArgumentTypeError, check_instance
 from .params import DATA
 from .scorecard import Row
 
@@ -56,6 +58,10 @@ def load_reference(path: Path = REFERENCE) -> dict[str, float | None]:
 def differences(rows: Iterable[Row], reference: Mapping[str, float | None]) -> list[str]:
     """One line per row whose value differs from the reference (beyond :data:`REL_TOL`),
     and per row that one side has and the other lacks."""
+    check_instance("reference", reference, Mapping)
+    for rid, value in reference.items():
+        if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
+            raise ArgumentTypeError(f"reference[{rid!r}] must be a number or None, got {value!r}")
     ours = reference_values(rows)
     out = []
     for rid in sorted(set(ours) | set(reference)):

@@ -32,7 +32,7 @@ import numpy as np
 from . import backend as bk
 from . import springs
 from .angles import wrap
-from .checks import check_choice, check_finite, check_number
+from .checks import check_choice, check_finite, check_instance, check_integer, check_number
 from .params import Setup, setup_or_default
 
 __all__ = [
@@ -70,6 +70,8 @@ def spread_phases(count: int, order: int) -> np.ndarray:
     """``count`` phases (rad) spread evenly over one whole period ``2 pi / order`` of
     a unit of that order (with A >= 0 the phase repeats only every period), centred
     on 0: ``-pi/n + (i + 1/2) 2 pi / (n count)``."""
+    check_integer("count", count, 1, 10**6)
+    springs.check_order(order)
     period = 2 * np.pi / order
     return -period / 2 + (np.arange(count) + 0.5) * period / count
 
@@ -79,6 +81,7 @@ def phase_box(order: int) -> float:
     periods ``2 (2 pi / n)``. The starts lie in the middle period, so a start must
     drift by more than one and a half periods to meet an edge, and none can wander
     off over many periods."""
+    springs.check_order(order)
     return 4 * np.pi / order
 
 
@@ -435,6 +438,7 @@ KINDS: dict[str, type] = {k.name: k for k in KINDS_TUPLE}
 
 def to_dict(kind: SpringKind) -> dict:
     """A JSON-able dict of a spring kind, ``{"kind": name, **fields}``."""
+    check_instance("kind", kind, KINDS_TUPLE)
     fields = dataclasses.asdict(kind)
     if "orders" in fields:
         fields["orders"] = list(fields["orders"])
@@ -443,10 +447,12 @@ def to_dict(kind: SpringKind) -> dict:
 
 def from_dict(d: dict) -> SpringKind:
     """The spring kind of a dict written by :func:`to_dict`."""
+    check_instance("d", d, dict)
     d = dict(d)
     name = d.pop("kind", None)
-    if name not in KINDS:
+    if not isinstance(name, str) or name not in KINDS:
         raise ValueError(f"spring kind must be one of {sorted(KINDS)}, got {name!r}")
     if "orders" in d:
-        d["orders"] = tuple(int(n) for n in d["orders"])
+        check_instance("orders", d["orders"], (list, tuple))
+        d["orders"] = tuple(check_integer("orders", n) for n in d["orders"])
     return KINDS[name](**d)

@@ -43,6 +43,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from .checks import check_finite, check_instance, check_integer
 from .params import ROOT
 
 __all__ = [
@@ -76,6 +77,8 @@ def structure_key(stage: ca.Function, n_par: int) -> str:
     CasADi version and the source of this module): compiled libraries are looked up
     by it without generating their C source first (which takes most of a build). The
     horizon is not part of it: one library serves every N."""
+    check_instance("stage", stage, ca.Function)
+    check_integer("n_par", n_par, 0, 10**6)
     h = hashlib.sha256()
     for part in (stage.serialize(), ca.__version__, inspect.getsource(sys.modules[__name__]),
                  f"{n_par}"):
@@ -161,7 +164,17 @@ def build(stage: ca.Function, index: np.ndarray, n_w: int, data: np.ndarray,
     mapped over the horizon; the gather and scatter around them are sparse matrix
     products evaluated by CasADi.
     """
-    index = np.asarray(index, dtype=int)
+    check_instance("stage", stage, ca.Function)
+    n_w, n_par = check_integer("n_w", n_w, 1, 10**8), check_integer("n_par", n_par, 0, 10**6)
+    if n_par != stage.size1_in(2):
+        raise ValueError(f"n_par = {n_par} must be the stage's parameter count {stage.size1_in(2)}")
+    raw = check_finite(index, "index")
+    index = raw.astype(int)
+    if index.ndim != 2 or index.size == 0 or np.any(index != raw) or index.min() < 0 \
+            or index.max() >= n_w or index.shape[1] != stage.size1_in(0):
+        raise ValueError(f"index must be an (N, {stage.size1_in(0)}) array of integers in "
+                         f"[0, n_w = {n_w}), got {index.shape} entries {raw.ravel()[:4]}...")
+    check_finite(data, "data")
     n_stage, n_loc = index.shape
     n_gs = stage.size1_out(1)
     v = ca.SX.sym("v", n_loc)

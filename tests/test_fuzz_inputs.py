@@ -169,7 +169,8 @@ TABLE: list[Entry] = [
       for fn, extra in ((checks.check_finite, {"value": 1.0}),
                         (checks.check_number, {"value": 1.0}),
                         (checks.check_integer, {"value": 3, "low": 0, "high": 10}),
-                        (checks.check_choice, {"value": "a", "options": ("a", "b")}))],
+                        (checks.check_choice, {"value": "a", "options": ("a", "b")}),
+                        (checks.check_instance, {"value": 1.0, "expected": float}))],
 ]
 
 

@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import linkage
+from ..checks import check_instance
 from ..params import Setup, setup_or_default
 from .bounds import ramp_steps, speed_bounds
 from .problem import OcpConfig, OcpInfeasibleError
@@ -37,6 +38,7 @@ def spring_energy_range(config: OcpConfig) -> float:
     of the fixed design over a revolution, or the largest barrier a free design can
     have (``2 amplitude_max / n`` for the sine; the sum of the units' ``2 A / n``
     for the two-unit springs; every coefficient at its bound for a Fourier series)."""
+    check_instance("config", config, OcpConfig)
     spring = config.spring
     if spring.name == "none":
         return 0.0
@@ -56,6 +58,7 @@ def spring_energy_range(config: OcpConfig) -> float:
 def check_feasible(config: OcpConfig, setup: Setup | None = None) -> None:
     """Raise :class:`~ams.ocp.problem.OcpInfeasibleError` (naming the binding
     setting) if ``config`` provably has no solution; see the module docstring."""
+    check_instance("config", config, OcpConfig)
     s = setup_or_default(setup)
     end = config.revolutions * 2 * np.pi
     w, tol = config.mean_speed, config.bounds.tolerance
@@ -103,6 +106,13 @@ def likely_causes(config: OcpConfig, layout, w: np.ndarray, status: str) -> str:
     """A note naming the settings most likely responsible for a failed solve, from
     IPOPT's last iterate ``w`` (never returned as a result): the share of samples with
     the torque at its limit, the largest speed-bound violation and the horizon."""
+    from .transcription import Layout
+
+    check_instance("config", config, OcpConfig)
+    check_instance("layout", layout, Layout)
+    if not isinstance(w, np.ndarray) or w.shape != (layout.n_w,) or layout.n != config.n:
+        raise ValueError(f"w must be an array of the {layout.n_w} entries of layout, and "
+                         f"layout have the N = {config.n} of config; got {w!r:.80}, {layout}")
     torque = w[layout.torque()]
     omega = w[layout.omega()]
     at_limit = float(np.mean(np.abs(torque) > 0.99 * config.torque_limit))

@@ -7,6 +7,7 @@ import threading
 
 import numpy as np
 
+from ..checks import check_instance
 from ..params import Setup
 from .bounds import design_bounds
 from .diagnose import check_feasible
@@ -93,8 +94,10 @@ def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
     """
     if isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs < 1:
         raise ValueError(f"n_jobs must be an integer >= 1, got {n_jobs!r}")
+    check_instance("config", config, OcpConfig)
     check_feasible(config, setup)
     if warm_start is not None:
+        check_instance("warm_start", warm_start, OcpResult)
         if np.asarray(warm_start.design).size != config.structure.n_design:
             raise ValueError(f"warm_start has a design of {np.asarray(warm_start.design).size} "
                              f"entries; the {config.spring.name} spring has "

@@ -40,10 +40,13 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from .. import backend as bk
 from .. import linkage as lk
 from .. import metrics, stagewise
-from ..params import Setup, default_setup
-from ..spring_kinds import SineSpring, SpringKind
+from ..checks import check_finite, check_instance, check_integer, check_number
+from ..params import Setup, setup_or_default
+from ..spring_kinds import KINDS_TUPLE, SineSpring, SpringKind
+from .problem import MAX_INTERVALS
 
 __all__ = ["PeriodicConfig", "PeriodicResult", "PeriodicSolveError", "path_terms",
            "design_space", "solve_grid", "solve_time_domain", "grid_angles", "resultant"]
@@ -93,17 +96,28 @@ class PeriodicConfig:
 
     def __post_init__(self) -> None:
         for name in ("rpm", "torque_limit", "sample_time", "amplitude_max"):
-            value = getattr(self, name)
-            if not (np.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be positive and finite, got {value!r}")
-        if not 0 < self.tolerance < 1:
+            check_number(name, getattr(self, name))
+        check_number("amplitude_min", self.amplitude_min, allow_zero=True)
+        check_number("theta_init (rad)", self.theta_init, positive=False)
+        if not 0 < check_number("tolerance", self.tolerance) < 1:
             raise ValueError(f"tolerance must be in (0, 1), got {self.tolerance!r}")
-        for name in ("revolutions", "points", "starts"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or int(value) != value or value < 1:
-                raise ValueError(f"{name} must be a positive integer, got {value!r}")
-        if self.points < 8:
-            raise ValueError(f"points must be >= 8, got {self.points!r}")
+        for name in ("branch", "direction"):
+            if isinstance(getattr(self, name), bool) or getattr(self, name) not in (1, -1):
+                raise ValueError(f"{name} must be +1 or -1, got {getattr(self, name)!r}")
+        check_instance("spring", self.spring, KINDS_TUPLE)
+        check_integer("revolutions", self.revolutions, 1, 1000)
+        check_integer("points", self.points, 8, MAX_INTERVALS)
+        check_integer("starts", self.starts, 1, 1000)
+        if self.design is not None:
+            d = check_finite(self.design, "design")
+            if d.shape != (2,):
+                raise ValueError(f"design must be None or 2 numbers, got {self.design!r}")
+        if self.spring_inertia is not None:
+            check_number("spring_inertia (kg m^2)", self.spring_inertia, allow_zero=True)
+        if not 8 <= self.cycle_time / self.sample_time <= MAX_INTERVALS:
+            raise ValueError(f"the time-domain horizon T / Ts = {self.cycle_time:g} s / "
+                             f"{self.sample_time!r} s (from rpm, revolutions and sample_time) "
+                             f"must be in [8, {MAX_INTERVALS}] intervals")
         if not 0 <= self.amplitude_min <= self.amplitude_max:
             raise ValueError(f"need 0 <= amplitude_min <= amplitude_max, got "
                              f"{self.amplitude_min!r}, {self.amplitude_max!r}")
@@ -168,7 +182,13 @@ def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direc
     ``M omega' + M'/2 omega^2 + C omega = T_motor + T_spring`` with ``M = J_motor +
     J_crank + inertia + J_l r^2`` (kg m^2), ``M' = dM/dtheta = 2 direction J_l r r'``
     and ``C = c_c + c_l r^2`` (N m s/rad); numpy or CasADi."""
-    s = setup if setup is not None else default_setup()
+    s = setup_or_default(setup)
+    if not bk.is_symbolic(theta, theta_init, inertia):
+        theta = check_finite(theta, "theta (rad)")
+        check_number("theta_init (rad)", theta_init, positive=False)
+        check_number("inertia (kg m^2)", inertia, allow_zero=True)
+    if isinstance(direction, bool) or direction not in (1, -1):
+        raise ValueError(f"direction must be +1 or -1, got {direction!r}")
     kin = lk.kinematics(theta_init + direction * theta, s.linkage, branch)
     r, dr = kin.ratio, kin.ratio_slope
     jl = s.load.inertia
@@ -178,11 +198,16 @@ def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direc
 
 def resultant(design: np.ndarray, spring: SpringKind) -> tuple[float, float]:
     """Amplitude (N m) and phase (rad, one period) of the spring's main order."""
+    check_instance("spring", spring, KINDS_TUPLE)
+    p = check_finite(design, "design")
+    if p.shape != (spring.n_design,):
+        raise ValueError(f"design must have {spring.n_design} entries, got {design!r}")
     return spring.resultant(np.asarray(design, float))
 
 
 def design_space(config: PeriodicConfig) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
     """Bounds (lb, ub) of the design p and the multistart's initial designs."""
+    check_instance("config", config, PeriodicConfig)
     kind = config.spring.name
     if kind == "none":
         return np.zeros(2), np.zeros(2), [np.zeros(2)]
@@ -203,6 +228,7 @@ def design_space(config: PeriodicConfig) -> tuple[np.ndarray, np.ndarray, list[n
 
 def grid_angles(config: PeriodicConfig) -> tuple[np.ndarray, np.ndarray, float]:
     """Nodes (K,), interval midpoints (K,) in rad and the step h (rad) of the grid."""
+    check_instance("config", config, PeriodicConfig)
     k = config.points
     h = 2 * np.pi * config.revolutions / k
     nodes = h * np.arange(k)
@@ -306,7 +332,10 @@ def solve_grid(config: PeriodicConfig, setup: Setup | None = None,
     """Solve the periodic cycle on the crank-angle grid (see the module doc) with
     IPOPT; multistart over the spring phase unless ``guess`` (a grid result with the
     same K) warm-starts a single solve. Raises :class:`PeriodicSolveError`."""
-    s = setup if setup is not None else default_setup()
+    check_instance("config", config, PeriodicConfig)
+    if guess is not None:
+        check_instance("guess", guess, PeriodicResult)
+    s = setup_or_default(setup)
     nodes, mids, h = grid_angles(config)
     k = config.points
     solver, n_w = _grid_solver(k, h, config.spring, config.branch, config.direction, s)
@@ -352,7 +381,8 @@ def solve_time_domain(config: PeriodicConfig, setup: Setup | None = None) -> Per
     """Solve the periodic cycle in the time domain (trapezoidal step of Eq. 7b, zero-
     order-hold torque, N = :attr:`PeriodicConfig.intervals`) with IPOPT and a
     multistart over the spring phase. Raises :class:`PeriodicSolveError`."""
-    s = setup if setup is not None else default_setup()
+    check_instance("config", config, PeriodicConfig)
+    s = setup_or_default(setup)
     n = config.intervals
     ts = config.cycle_time / n
     solver, n_w = _time_solver(n, ts, config.spring, config.branch, config.direction, s)

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import spring_kinds
+from ..checks import check_finite, check_instance
 from ..drivetrain import DrivetrainConfig
 from ..spring_kinds import NoSpring, SineSpring, SpringKind
 from .bounds import SpeedBounds
@@ -208,6 +209,7 @@ class OcpResult:
 
 def as_dict(config: OcpConfig) -> dict:
     """The JSON-able dict form of an :class:`OcpConfig` (``OcpResult.config``)."""
+    check_instance("config", config, OcpConfig)
     d = dataclasses.asdict(config)
     d["spring"] = spring_kinds.to_dict(config.spring)
     d["design"] = None if config.design is None else [float(x) for x in config.design]
@@ -217,8 +219,12 @@ def as_dict(config: OcpConfig) -> dict:
 def config_from_dict(d: dict) -> OcpConfig:
     """Rebuild an :class:`OcpConfig` (Eq. 7-8 settings, SI units) from
     ``OcpResult.config`` (its dict form, :func:`as_dict`)."""
+    check_instance("d", d, dict)
     d = dict(d)
+    check_instance("spring", d.get("spring"), dict)
+    check_instance("bounds", d.get("bounds"), dict)
     d["spring"] = spring_kinds.from_dict(d["spring"])
     d["bounds"] = SpeedBounds(**d["bounds"])
-    d["design"] = None if d["design"] is None else tuple(float(x) for x in d["design"])
+    if d.get("design") is not None:
+        d["design"] = tuple(check_finite(d["design"], "design").ravel().tolist())
     return OcpConfig(**d)

@@ -30,6 +30,7 @@ import casadi as ca
 import numpy as np
 
 from .. import drivetrain, stagewise
+from ..checks import check_choice, check_instance, check_integer, check_number
 from ..drivetrain import DrivetrainConfig
 from ..params import Setup, setup_or_default
 from .bounds import (
@@ -40,7 +41,7 @@ from .bounds import (
     design_bounds,
     speed_bounds,
 )
-from .problem import OcpConfig, OcpSolveError
+from .problem import MAX_INTERVALS, OcpConfig, OcpSolveError
 
 __all__ = [
     "IPOPT_OPTIONS",
@@ -72,6 +73,10 @@ class Layout:
 
     n: int
     n_p: int = 2
+
+    def __post_init__(self) -> None:
+        check_integer("n", self.n, 1, MAX_INTERVALS)
+        check_integer("n_p", self.n_p, 0, 1000)
 
     @property
     def n_w(self) -> int:
@@ -120,6 +125,10 @@ def stage_function(dconf: DrivetrainConfig, setup: Setup, ts: float, basis: str 
     constant), P = (theta_init in rad, alpha in s^2) (+ the angle-bound parameters for
     the angle basis). g: the trapezoid residual scaled by 1/Ts (rad/s, rad/s^2) and,
     for the angle basis, the speed-bound rows at node k+1."""
+    check_instance("dconf", dconf, DrivetrainConfig)
+    check_instance("setup", setup, Setup)
+    check_number("ts (s)", ts)
+    check_choice("basis", basis, ("time", "angle"))
     n_p = dconf.spring.n_design
     n_par = 2 + (N_ANGLE_PARAMS if basis == "angle" else 0)
     v = ca.SX.sym("v", 5 + n_p)
@@ -138,6 +147,8 @@ def objective(layout: Layout, ts: float) -> Callable[[ca.MX, ca.MX], ca.MX]:
     """The cost of Eq. 8a times Ts on the whole decision vector, ``Ts sum_k u_k^2 +
     alpha Ts sum_{k>=1} ((u_k - u_{k-1}) / Ts)^2`` with alpha = P[1] (s^2): a
     quadratic, evaluated and differentiated directly (its Hessian is constant)."""
+    check_instance("layout", layout, Layout)
+    check_number("ts (s)", ts)
     idx = layout.torque().tolist()
 
     def cost(w: ca.MX, par: ca.MX) -> ca.MX:
@@ -150,6 +161,7 @@ def objective(layout: Layout, ts: float) -> Callable[[ca.MX, ca.MX], ca.MX]:
 def nlp_parameters(config: OcpConfig) -> list[float]:
     """The NLP parameter vector P: (theta_init in rad, alpha in s^2) and, for the
     angle basis, :func:`~ams.ocp.bounds.angle_bound_parameters`."""
+    check_instance("config", config, OcpConfig)
     extra = angle_bound_parameters(config) if config.bounds.basis == "angle" else []
     return [config.theta_init, config.alpha, *extra]
 
@@ -159,6 +171,11 @@ def variable_bounds(config: OcpConfig, layout: Layout) -> tuple[np.ndarray, np.n
     ``0 <= omega <= (1 + tol) omega_mean`` and rest at the end, the rest are
     constraint rows), torque (8c), end angle (8d), rest start (8e); in rad, rad/s,
     N m and the design's units."""
+    check_instance("config", config, OcpConfig)
+    check_instance("layout", layout, Layout)
+    if (layout.n, layout.n_p) != (config.n, config.structure.n_design):
+        raise ValueError(f"layout {layout} does not match config (N = {config.n}, "
+                         f"{config.structure.n_design} design entries)")
     lbw = np.full(layout.n_w, -np.inf)
     ubw = np.full(layout.n_w, np.inf)
     lbw[layout.design()], ubw[layout.design()] = design_bounds(config)
@@ -254,6 +271,7 @@ def build_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
 def solver_for(config: OcpConfig, setup: Setup | None = None, compile: bool = True
                ) -> OcpSolver:
     """The (cached) IPOPT solver of Eq. 7-8 for the structure of ``config``."""
+    check_instance("config", config, OcpConfig)
     dconf = dataclasses.replace(config.drivetrain(), theta_init=0.0)
     return build_solver(config.n, config.sample_time, dconf, setup_or_default(setup), compile,
                         config.bounds.basis)
