@@ -314,7 +314,7 @@ TABLE: list[Entry] = [
     # stage-wise NLP
     Entry(stagewise.structure_key, {"stage": STAGE, "n_par": 1}),
     Entry(evaluated(stagewise.build,
-                    lambda nlp: [np.asarray(y) for y in nlp.grad_f(np.ones(3), [2.0])]),
+                    lambda nlp: [np.asarray(y) for y in nlp.grad_f(np.ones(nlp.n_w), [2.0])]),
           {"stage": STAGE, "index": np.array([[0, 1], [1, 2]]), "n_w": 3,
            "data": np.zeros((1, 2)), "n_par": 1, "compile": False, "objective": None},
           ("stage", "index", "n_w", "data", "n_par")),
