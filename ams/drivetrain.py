@@ -115,9 +115,10 @@ def reduced_terms(theta: Any, omega: Any, p: Any, config: DrivetrainConfig,
     angle theta (rad) and speed omega (rad/s)."""
     check_instance("config", config, DrivetrainConfig)
     theta, omega = _numbers("theta (rad)", theta), _numbers("omega (rad/s)", omega)
-    if not bk.is_symbolic(theta, omega) and np.shape(theta) != np.shape(omega):
-        raise ValueError(f"theta and omega must have the same shape, got {np.shape(theta)}, "
-                         f"{np.shape(omega)}")
+    if not bk.is_symbolic(theta, omega) and (0 in np.shape(theta) + np.shape(omega) or len(
+            {np.shape(theta), np.shape(omega)} - {()}) > 1):
+        raise ValueError(f"theta and omega must be numbers or arrays of one shape, got shapes "
+                         f"{np.shape(theta)}, {np.shape(omega)}")
     p = _numbers("p", p, config.spring.n_design)
     s = setup_or_default(setup)
     kin = lk.kinematics(linkage_angle(theta, config, theta_init), s.linkage, config.branch)

@@ -39,7 +39,8 @@ def use_style() -> None:
 def radian_ticks(ax: plt.Axes, lo: float = 0.0, hi: float = 2 * np.pi, step: float = np.pi / 2,
                  axis: str = "x") -> None:
     """Label an angle axis (rad) in multiples of pi."""
-    lo, hi = check_number("lo (rad)", lo, positive=False), check_number("hi (rad)", hi, positive=False)
+    lo = check_number("lo (rad)", lo, positive=False)
+    hi = check_number("hi (rad)", hi, positive=False)
     step = check_number("step (rad)", step)
     check_choice("axis", axis, ("x", "y"))
     if not 0 <= (hi - lo) / step <= 1000:

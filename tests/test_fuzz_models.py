@@ -16,8 +16,10 @@ so that the function they build is evaluated at a valid point and its value chec
 
 from __future__ import annotations
 
+import atexit
 import dataclasses
 import functools
+import shutil
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
@@ -178,7 +180,10 @@ def solved() -> tuple[np.ndarray, dict, Any]:
 
 
 def _tmp() -> Path:
-    return Path(tempfile.mkdtemp(prefix="ams_fuzz_cache_"))
+    """A fresh cache folder, removed when the tests end."""
+    path = Path(tempfile.mkdtemp(prefix="ams_fuzz_cache_"))
+    atexit.register(shutil.rmtree, path, True)
+    return path
 
 
 @dataclasses.dataclass

@@ -43,7 +43,7 @@ import numpy as np
 from .. import backend as bk
 from .. import linkage as lk
 from .. import metrics, stagewise
-from ..checks import check_finite, check_instance, check_integer, check_number
+from ..checks import check_choice, check_finite, check_instance, check_integer, check_number
 from ..params import Setup, setup_or_default
 from ..spring_kinds import KINDS_TUPLE, SineSpring, SpringKind
 from .problem import MAX_INTERVALS
@@ -95,39 +95,30 @@ class PeriodicConfig:
     starts: int = 4
 
     def __post_init__(self) -> None:
-        for name in ("rpm", "torque_limit", "sample_time", "amplitude_max"):
-            check_number(name, getattr(self, name))
-        check_number("amplitude_min", self.amplitude_min, allow_zero=True)
+        for name in ("rpm", "torque_limit", "sample_time", "amplitude_max", "amplitude_min"):
+            check_number(name, getattr(self, name), allow_zero=name == "amplitude_min")
         check_number("theta_init (rad)", self.theta_init, positive=False)
-        if not 0 < check_number("tolerance", self.tolerance) < 1:
-            raise ValueError(f"tolerance must be in (0, 1), got {self.tolerance!r}")
+        check_number("tolerance", self.tolerance, at_most=1.0 - 1e-12)  # in (0, 1)
         for name in ("branch", "direction"):
             if isinstance(getattr(self, name), bool) or getattr(self, name) not in (1, -1):
                 raise ValueError(f"{name} must be +1 or -1, got {getattr(self, name)!r}")
         check_instance("spring", self.spring, KINDS_TUPLE)
-        check_integer("revolutions", self.revolutions, 1, 1000)
-        check_integer("points", self.points, 8, MAX_INTERVALS)
-        check_integer("starts", self.starts, 1, 1000)
-        if self.design is not None:
-            d = check_finite(self.design, "design")
-            if d.shape != (2,):
-                raise ValueError(f"design must be None or 2 numbers, got {self.design!r}")
-        if self.spring_inertia is not None:
-            check_number("spring_inertia (kg m^2)", self.spring_inertia, allow_zero=True)
-        if not 8 <= self.cycle_time / self.sample_time <= MAX_INTERVALS:
-            raise ValueError(f"the time-domain horizon T / Ts = {self.cycle_time:g} s / "
-                             f"{self.sample_time!r} s (from rpm, revolutions and sample_time) "
-                             f"must be in [8, {MAX_INTERVALS}] intervals")
+        for name, low, high in (("revolutions", 1, 1000), ("points", 8, MAX_INTERVALS),
+                                ("starts", 1, 1000)):
+            check_integer(name, getattr(self, name), low, high)
+        if self.design is not None and check_finite(self.design, "design").shape != (2,):
+            raise ValueError(f"design must be None or 2 numbers, got {self.design!r}")
+        inertia = 0.0 if self.spring_inertia is None else self.spring_inertia
+        check_number("spring_inertia (kg m^2)", inertia, allow_zero=True)
+        if self.cycle_time / self.sample_time > MAX_INTERVALS:
+            raise ValueError(f"sample_time = {self.sample_time!r} s makes T / Ts > {MAX_INTERVALS}")
         if not 0 <= self.amplitude_min <= self.amplitude_max:
             raise ValueError(f"need 0 <= amplitude_min <= amplitude_max, got "
                              f"{self.amplitude_min!r}, {self.amplitude_max!r}")
-        if self.spring_inertia is not None and not self.spring_inertia >= 0:
-            raise ValueError(f"spring_inertia must be >= 0 (kg m^2), got {self.spring_inertia!r}")
         if self.spring_inertia is None and self.design is None and self.spring.name == "sine":
             raise ValueError("a free sine spring needs a held spring_inertia (kg m^2)")
 
-    mean_speed = property(lambda self: self.rpm * 2 * np.pi / 60.0,
-                          doc="Mean crank speed in rad/s.")
+    mean_speed = property(lambda self: self.rpm * 2 * np.pi / 60.0, doc="Mean crank speed, rad/s.")
     cycle_time = property(lambda self: self.revolutions * 60.0 / self.rpm,
                           doc="T in s: ``revolutions`` turns at the mean speed.")
     intervals = property(lambda self: max(int(round(self.cycle_time / self.sample_time)), 8),
@@ -187,8 +178,7 @@ def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direc
         theta = check_finite(theta, "theta (rad)")
         check_number("theta_init (rad)", theta_init, positive=False)
         check_number("inertia (kg m^2)", inertia, allow_zero=True)
-    if isinstance(direction, bool) or direction not in (1, -1):
-        raise ValueError(f"direction must be +1 or -1, got {direction!r}")
+    check_choice("direction", direction, (1, -1))
     kin = lk.kinematics(theta_init + direction * theta, s.linkage, branch)
     r, dr = kin.ratio, kin.ratio_slope
     jl = s.load.inertia
@@ -199,8 +189,7 @@ def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direc
 def resultant(design: np.ndarray, spring: SpringKind) -> tuple[float, float]:
     """Amplitude (N m) and phase (rad, one period) of the spring's main order."""
     check_instance("spring", spring, KINDS_TUPLE)
-    p = check_finite(design, "design")
-    if p.shape != (spring.n_design,):
+    if check_finite(design, "design").shape != (spring.n_design,):
         raise ValueError(f"design must have {spring.n_design} entries, got {design!r}")
     return spring.resultant(np.asarray(design, float))
 
@@ -333,8 +322,7 @@ def solve_grid(config: PeriodicConfig, setup: Setup | None = None,
     IPOPT; multistart over the spring phase unless ``guess`` (a grid result with the
     same K) warm-starts a single solve. Raises :class:`PeriodicSolveError`."""
     check_instance("config", config, PeriodicConfig)
-    if guess is not None:
-        check_instance("guess", guess, PeriodicResult)
+    check_instance("guess", guess, (PeriodicResult, type(None)))
     s = setup_or_default(setup)
     nodes, mids, h = grid_angles(config)
     k = config.points
