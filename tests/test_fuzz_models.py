@@ -167,16 +167,12 @@ def _cost_at_ones(cost: Callable) -> np.ndarray:
     return np.asarray(ca.Function("cost", [w, p], [cost(w, p)])(np.ones(LAYOUT.n_w), [0.0, 1e-7]))
 
 
-def _solved() -> tuple[np.ndarray, dict, Any]:
-    solver = transcription.solver_for(CFG, compile=False)
-    w, stats = solver.solve(CFG, guess.inverse_dynamics_guess(CFG, P))
-    return w, stats, multistart.solve(CFG, compile=False)
-
-
 @functools.cache
 def solved() -> tuple[np.ndarray, dict, Any]:
     """(w, stats) of one solve of the tiny OCP and its result from ocp.solve()."""
-    return _solved()
+    solver = transcription.solver_for(CFG, compile=False)
+    w, stats = solver.solve(CFG, guess.inverse_dynamics_guess(CFG, P))
+    return w, stats, multistart.solve(CFG, compile=False)
 
 
 def _tmp() -> Path:
