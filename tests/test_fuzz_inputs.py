@@ -172,7 +172,8 @@ TABLE: list[Entry] = [
                         (checks.check_choice, {"value": "a", "options": ("a", "b")}),
                         (checks.check_bool, {"value": True}),
                         (checks.check_instance, {"value": "a", "kind": str}),
-                        (checks.check_vector, {"value": [1.0, 2.0], "size": 2}))],
+                        (checks.check_vector, {"value": [1.0, 2.0], "size": 2}),
+                        (checks.check_sequence, {"value": [1.0], "kind": float}))],
 ]
 
 
