@@ -1,6 +1,7 @@
 """Command line: ``python -m ams scorecard [--json] [--recompute] [--update-reference]
-[--check-reference]``, ``python -m ams reproduce [module ...]`` and ``python -m ams
-sweep ...`` (see :mod:`ams.sweep_cli`)."""
+[--check-reference]``, ``python -m ams reproduce [module ...]``, ``python -m ams
+sweep ...`` (see :mod:`ams.sweep_cli`) and ``python -m ams design MACHINE.toml [--out
+DIR] [--jobs N]`` (see :mod:`ams.design_cli`)."""
 
 from __future__ import annotations
 
@@ -10,9 +11,9 @@ import json
 import sys
 import time
 
+from . import design_cli, sweep_cli
 from . import scorecard as sc
 from . import scorecard_reference as ref
-from . import sweep_cli
 from .cache import RESULTS
 
 __all__ = [
@@ -64,6 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     p_re = sub.add_parser("reproduce", help="recompute cached results from scratch")
     p_re.add_argument("modules", nargs="*", help="names of ams.results modules (default: all)")
     p_sw = sweep_cli.add_parser(sub)
+    p_de = design_cli.add_parser(sub)
     args = parser.parse_args(argv)
 
     if args.command == "scorecard":
@@ -84,6 +86,8 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.command == "sweep":
         return sweep_cli.run_command(args, p_sw)
+    if args.command == "design":
+        return design_cli.run_command(args, p_de)
     if args.command == "reproduce":
         _reproduce(args.modules)
         return 0

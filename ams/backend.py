@@ -12,7 +12,7 @@ import casadi as ca
 import numpy as np
 
 __all__ = [
-    "atan2", "cos", "fabs", "is_symbolic", "sin", "sqrt", "where",
+    "atan2", "cos", "fabs", "is_symbolic", "sin", "sqrt", "tanh", "where",
 ]
 
 _CASADI_TYPES = (ca.SX, ca.MX, ca.DM)
@@ -31,6 +31,11 @@ def sin(x: Any) -> Any:
 def cos(x: Any) -> Any:
     """Cosine of x (radians), numpy or CasADi."""
     return ca.cos(x) if is_symbolic(x) else np.cos(x)
+
+
+def tanh(x: Any) -> Any:
+    """Hyperbolic tangent of x, numpy or CasADi."""
+    return ca.tanh(x) if is_symbolic(x) else np.tanh(x)
 
 
 def sqrt(x: Any) -> Any:

@@ -22,6 +22,16 @@ Two equivalent forms are offered:
   with ``J_c`` = motor + crank + spring-rotor inertia, ``r = dpsi/dtheta`` and
   ``r' = dr/dtheta`` of the linkage.
 
+A setup with a general periodic load (``setup.table``, :mod:`ams.mechanism`) has the
+reduced ODE only, with the load's reflected inertia ``J``, process torque ``T_load``
+and reflected viscous friction ``c`` at ``theta_linkage`` (the table's shaft angle):
+
+  ``(J_c + J) domega = T_motor + T_spring + T_load - c_c omega - c omega
+  - direction * J' omega^2 / 2``
+
+(``J' = dJ/dtheta_linkage``; for the four-bar ``J = J_l r^2``, ``J'/2 = J_l r r'``).
+``setup.coulomb`` adds ``-T_c tanh(omega / omega_s)`` to either form's reduced ODE.
+
 The spring torque is the torque the spring exerts on its shaft (``-dU/dtheta``,
 see :mod:`ams.springs`), so it enters with a plus sign. The spring design vector
 ``p`` is the spring's design vector; its meaning depends on the spring kind
@@ -40,6 +50,7 @@ import numpy as np
 
 from . import backend as bk
 from . import linkage as lk
+from . import mechanism as mech
 from .checks import check_number
 from .params import Setup, setup_or_default
 from .spring_kinds import KINDS_TUPLE, SineSpring, SpringKind
@@ -48,7 +59,7 @@ __all__ = [
     "ALG_NAMES", "ALG_UNITS", "INPUT_NAMES", "INPUT_UNITS", "OUTPUT_NAMES",
     "OUTPUT_UNITS", "STATE_NAMES", "STATE_UNITS", "DrivetrainConfig", "ModelFunctions",
     "algebraic_states", "consistent_dae_state", "crank_axle_inertia", "dae_expressions",
-    "dissipated_power", "kinetic_energy", "linkage_angle", "model_functions",
+    "dissipated_power", "kinetic_energy", "linkage_angle", "load_inertia", "model_functions",
     "reduced_rhs", "reduced_terms", "simulate_dae", "simulate_reduced",
 ]
 
@@ -108,13 +119,31 @@ def reduced_terms(theta: Any, omega: Any, p: Any, config: DrivetrainConfig,
     motor in the reduced model, ``M domega = T_motor + Q`` (Eq. 5 reduced), at motor
     angle theta (rad) and speed omega (rad/s)."""
     s = setup_or_default(setup)
-    kin = lk.kinematics(linkage_angle(theta, config, theta_init), s.linkage, config.branch)
-    r, dr = kin.ratio, kin.ratio_slope
-    jl, cl = s.load.inertia, s.load.damping
-    mass = crank_axle_inertia(p, config.spring, s) + jl * r * r
-    q = (config.spring.torque(theta, p) - s.linkage.crank_damping * omega
-         - cl * r * r * omega - config.direction * jl * r * dr * omega * omega)
+    if s.table is not None:
+        load = mech.evaluate(s.table, linkage_angle(theta, config, theta_init))
+        mass = crank_axle_inertia(p, config.spring, s) + load.inertia
+        q = (config.spring.torque(theta, p) + load.torque - s.linkage.crank_damping * omega
+             - load.damping * omega - config.direction * 0.5 * load.slope * omega * omega)
+    else:
+        kin = lk.kinematics(linkage_angle(theta, config, theta_init), s.linkage, config.branch)
+        r, dr = kin.ratio, kin.ratio_slope
+        jl, cl = s.load.inertia, s.load.damping
+        mass = crank_axle_inertia(p, config.spring, s) + jl * r * r
+        q = (config.spring.torque(theta, p) - s.linkage.crank_damping * omega
+             - cl * r * r * omega - config.direction * jl * r * dr * omega * omega)
+    if s.coulomb is not None:
+        q = q + mech.coulomb_torque(omega, s.coulomb)
     return mass, q
+
+
+def load_inertia(theta: Any, config: DrivetrainConfig, setup: Setup | None = None) -> Any:
+    """The load's inertia reflected to the crank axle in kg m^2 at motor angle theta
+    (rad): ``J_l r^2`` for the four-bar, ``J(theta_linkage)`` for a table load."""
+    s = setup_or_default(setup)
+    if s.table is not None:
+        return mech.evaluate(s.table, linkage_angle(theta, config)).inertia
+    r = lk.transmission_ratio(linkage_angle(theta, config), s.linkage, config.branch)
+    return s.load.inertia * r * r
 
 
 def reduced_rhs(x: Any, u: Any, p: Any, config: DrivetrainConfig,
@@ -132,18 +161,34 @@ def kinetic_energy(x: Any, p: Any, config: DrivetrainConfig, setup: Setup | None
     """Kinetic energy in J, ``(J_c + J_l r^2) omega^2 / 2``, of the reduced state
     ``x = (theta_motor [rad], omega_motor [rad/s])`` (Eq. 5, Table 1 inertias)."""
     s = setup_or_default(setup)
-    r = lk.transmission_ratio(linkage_angle(x[0], config), s.linkage, config.branch)
-    return 0.5 * (crank_axle_inertia(p, config.spring, s) + s.load.inertia * r * r) * x[1] ** 2
+    return 0.5 * (crank_axle_inertia(p, config.spring, s)
+                  + load_inertia(x[0], config, s)) * x[1] ** 2
 
 
 def dissipated_power(x: Any, config: DrivetrainConfig, setup: Setup | None = None) -> Any:
-    """Viscous power loss in W, ``c_c omega^2 + c_l (r omega)^2`` (Table 1)."""
+    """Power loss in W, ``c_c omega^2 + c_l (r omega)^2`` (Table 1; a table load's
+    ``c(theta) omega^2`` instead of the rocker's), plus the Coulomb friction's
+    ``T_c tanh(omega / omega_s) omega`` if the setup has one."""
     s = setup_or_default(setup)
-    r = lk.transmission_ratio(linkage_angle(x[0], config), s.linkage, config.branch)
-    return (s.linkage.crank_damping + s.load.damping * r * r) * x[1] ** 2
+    if s.table is not None:
+        c = mech.evaluate(s.table, linkage_angle(x[0], config)).damping
+        power = (s.linkage.crank_damping + c) * x[1] ** 2
+    else:
+        r = lk.transmission_ratio(linkage_angle(x[0], config), s.linkage, config.branch)
+        power = (s.linkage.crank_damping + s.load.damping * r * r) * x[1] ** 2
+    if s.coulomb is not None:
+        power = power - mech.coulomb_torque(x[1], s.coulomb) * x[1]
+    return power
 
 
 # --------------------------------------------------------------------- DAE (Table 2)
+def _four_bar_only(s: Setup, what: str) -> None:
+    if s.table is not None or s.coulomb is not None:
+        raise ValueError(f"{what} is the four-bar's without Coulomb friction; this setup has "
+                         f"table = {'set' if s.table is not None else None}, coulomb = "
+                         f"{s.coulomb!r}: use the reduced ODE")
+
+
 def dae_expressions(x: Any, z: Any, u: Any, p: Any, config: DrivetrainConfig,
                     setup: Setup | None = None) -> tuple[Any, Any, Any]:
     """``(f_ode, f_alg, h)`` of Eq. 5 for the Table 2 states (CasADi symbols).
@@ -157,6 +202,7 @@ def dae_expressions(x: Any, z: Any, u: Any, p: Any, config: DrivetrainConfig,
     (index 1).
     """
     s = setup_or_default(setup)
+    _four_bar_only(s, "the DAE of Table 2")
     th_m, w_m, w_r, th_l, th_r, th_s = (x[i] for i in range(6))
     t_link, t_rock, t_spr = z[0], z[1], z[2]
     d = config.direction
@@ -178,13 +224,14 @@ def dae_expressions(x: Any, z: Any, u: Any, p: Any, config: DrivetrainConfig,
 class ModelFunctions:
     """CasADi functions of the model, built once per (config, setup).
 
-    f_ode, f_alg, h: ``(x[6], z[3], u, p) -> ...`` (Eq. 5, Table 2);
+    f_ode, f_alg, h: ``(x[6], z[3], u, p) -> ...`` (Eq. 5, Table 2; None for a setup
+    with a table load or Coulomb friction, which has the reduced ODE only);
     f_red: ``(x[2], u, p) -> dx[2]`` (reduced ODE).
     """
 
-    f_ode: ca.Function
-    f_alg: ca.Function
-    h: ca.Function
+    f_ode: ca.Function | None
+    f_alg: ca.Function | None
+    h: ca.Function | None
     f_red: ca.Function
 
 
@@ -197,15 +244,18 @@ def model_functions(config: DrivetrainConfig, setup: Setup | None = None) -> Mod
     z = ca.SX.sym("z", 3)
     u = ca.SX.sym("u")
     p = ca.SX.sym("p", config.spring.n_design)
+    xr = ca.SX.sym("x", 2)
+    f_red = ca.Function("f_red", [xr, u, p], [reduced_rhs(xr, u, p, config, s)],
+                        ["x", "u", "p"], ["dx"])
+    if s.table is not None or s.coulomb is not None:
+        return ModelFunctions(f_ode=None, f_alg=None, h=None, f_red=f_red)
     f_ode, f_alg, h = dae_expressions(x, z, u, p, config, s)
     names = ["x", "z", "u", "p"]
-    xr = ca.SX.sym("x", 2)
     return ModelFunctions(
         f_ode=ca.Function("f_ode", [x, z, u, p], [f_ode], names, ["dx"]),
         f_alg=ca.Function("f_alg", [x, z, u, p], [f_alg], names, ["res"]),
         h=ca.Function("h", [x, z, u, p], [h], names, ["y"]),
-        f_red=ca.Function("f_red", [xr, u, p], [reduced_rhs(xr, u, p, config, s)],
-                          ["x", "u", "p"], ["dx"]),
+        f_red=f_red,
     )
 
 
@@ -217,6 +267,7 @@ def consistent_dae_state(x_reduced: Any, config: DrivetrainConfig,
     psi(theta_linkage)``, ``omega_rocker = direction r omega_motor``, ``theta_spring =
     theta_motor``."""
     s = setup_or_default(setup)
+    _four_bar_only(s, "the Table 2 state")
     th, w = float(x_reduced[0]), float(x_reduced[1])
     th_l = linkage_angle(th, config)
     kin = lk.kinematics(th_l, s.linkage, config.branch)

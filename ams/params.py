@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from .checks import check_number
+from .mechanism import Coulomb, TableLoad
 
 __all__ = ["DATA", "ROOT", "SETUP_TOML", "Linkage", "Load", "Magnet", "Motor", "Setup",
            "SpringHardware", "default_setup", "load_setup"]
@@ -102,13 +103,22 @@ class Magnet:
 
 @dataclass(frozen=True)
 class Setup:
-    """All of Table 1 (and the Eq. 6 constants), SI units."""
+    """All of Table 1 (and the Eq. 6 constants), SI units.
+
+    ``table``: a general periodic load (:class:`~ams.mechanism.TableLoad`) that takes
+    the place of the four-bar and its rocker load in the drivetrain model (then only
+    ``linkage.crank_inertia`` and ``linkage.crank_damping``, the drive shaft's own
+    inertia and viscous friction, are used of ``linkage``, and ``load`` is not used);
+    ``coulomb``: smooth Coulomb friction on the drive shaft
+    (:class:`~ams.mechanism.Coulomb`). Both None for the paper's test setup."""
 
     motor: Motor
     linkage: Linkage
     load: Load
     spring: SpringHardware
     magnet: Magnet
+    table: TableLoad | None = None
+    coulomb: Coulomb | None = None
 
     def __post_init__(self) -> None:
         kinds = {"motor": Motor, "linkage": Linkage, "load": Load, "spring": SpringHardware,
@@ -116,6 +126,10 @@ class Setup:
         for name, kind in kinds.items():
             if not isinstance(getattr(self, name), kind):
                 raise TypeError(f"setup.{name} must be a {kind.__name__}, "
+                                f"got {getattr(self, name)!r}")
+        for name, kind in (("table", TableLoad), ("coulomb", Coulomb)):
+            if getattr(self, name) is not None and not isinstance(getattr(self, name), kind):
+                raise TypeError(f"setup.{name} must be None or a {kind.__name__}, "
                                 f"got {getattr(self, name)!r}")
 
 

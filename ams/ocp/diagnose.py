@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import linkage
+from .. import drivetrain
 from ..params import Setup, setup_or_default
 from .bounds import ramp_steps, speed_bounds
 from .problem import OcpConfig, OcpInfeasibleError
@@ -87,8 +87,8 @@ def check_feasible(config: OcpConfig, setup: Setup | None = None) -> None:
                 f"(intervals = {config.n}); raise intervals or the tolerance")
         ramp_angle = ra
     theta = np.linspace(0.0, 2 * np.pi, 2049)
-    r = linkage.transmission_ratio(config.theta_init + theta, s.linkage, config.branch)
-    j_min = s.motor.inertia + s.linkage.crank_inertia + s.load.inertia * float(np.min(r * r))
+    j_load = drivetrain.load_inertia(theta, config.drivetrain(), s)
+    j_min = s.motor.inertia + s.linkage.crank_inertia + float(np.min(j_load))
     kinetic = 0.5 * j_min * ((1 - tol) * w) ** 2
     work = config.torque_limit * ramp_angle
     if work * MARGIN < kinetic - spring_energy_range(config):
