@@ -22,6 +22,10 @@ parts:
     numbered: true
     chapters:
       - file: rig
+  - caption: Your machine
+    numbered: true
+    chapters:
+      - file: your_machine
   - caption: Reference
     chapters:
       - file: api

@@ -5,6 +5,7 @@ import re
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ams import machine as mc
@@ -43,9 +44,9 @@ def _edit(tmp_path: Path, old: str, new: str, name: str = "press") -> Path:
 CASES = [  # (old text, new text, words the message must hold)
     ("harmonics = 24", "harmonics = 24\nstroke = 0.1", ["stroke", "unknown key"]),
     ("revolutions = 2.0\n", "", ["revolutions", "missing", "revolutions"]),
-    ("sample_time = 0.004", 'sample_time = "4 ms"', ["sample_time", "'4 ms'", "s"]),
+    ("sample_time = 0.005", 'sample_time = "4 ms"', ["sample_time", "'4 ms'", "s"]),
     ("inertia = 1.0e-2", "inertia = -1.0e-2", ["inertia", "-0.01", "> 0", "kg m^2"]),
-    ("sample_time = 0.004", "sample_time = 4.0", ["sample_time", "4.0", "ms"]),
+    ("sample_time = 0.005", "sample_time = 4.0", ["sample_time", "4.0", "ms"]),
     ("tolerance = 0.1", "tolerance = 10.0", ["tolerance", "10.0", "percentage"]),
     ("theta_init = [0.0, 1.5708, 3.1416, 4.7124]", "theta_init = [0.0, 90.0]",
      ["theta_init", "degrees", "rad"]),
@@ -108,3 +109,23 @@ def test_table_in_degrees(tmp_path):
     csv.write_text("\n".join(rows))
     with pytest.raises(mc.MachineFileError, match="degrees"):
         mc.load_machine(path)
+
+
+def test_example_tables_are_the_generators():
+    """examples/*.csv are what examples/make_tables.py (ams.machine_examples) writes."""
+    from ams import machine_examples as mex
+
+    for name, table in (("press_load", mex.slider_crank_table()),
+                        ("pick_and_place_load", mex.cam_table())):
+        data = np.loadtxt(EXAMPLES / f"{name}.csv", delimiter=",", skiprows=1)
+        for k, col in enumerate(("angle", "inertia", "torque", "damping")):
+            assert np.allclose(data[:, k], table[col], rtol=1e-10, atol=1e-12), (name, col)
+
+
+def test_every_key_is_documented_in_the_readme():
+    readme = (EXAMPLES.parent / "README.md").read_text()
+    section = readme[readme.index("## Design your own machine"):]
+    for sec, keys in mc.SCHEMA.items():
+        assert f"`[{sec}]`" in section, sec
+        for key in keys:
+            assert f"`{key}`" in section, (sec, key)
