@@ -23,7 +23,8 @@ __all__ = ["add_parser", "run_command"]
 
 
 def add_parser(sub: Any) -> argparse.ArgumentParser:
-    """Add the ``design`` subcommand to ``sub`` (what ``add_subparsers`` returned)."""
+    """Add the ``design`` subcommand to ``sub`` (what ``add_subparsers`` returned);
+    dimensionless, no numbers."""
     p = sub.add_parser("design", help="size the adaptive spring for your machine",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("machine", type=Path, help="the machine file (TOML)")
@@ -35,7 +36,8 @@ def add_parser(sub: Any) -> argparse.ArgumentParser:
 
 
 def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
-    """Run ``python -m ams design`` with parsed ``args``."""
+    """Run ``python -m ams design`` with parsed ``args``; returns the exit status (no
+    units)."""
     if args.jobs < 1:
         parser.error(f"--jobs must be an integer >= 1, got {args.jobs!r}")
     try:

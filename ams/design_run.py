@@ -1,7 +1,8 @@
 """The design run of ``python -m ams design``: a machine's envelope solved without a
 spring, with a sinusoidal spring (co-designed per point) and with the adaptive spring
-(one unit amplitude for the envelope, unit angles per point), through the sweep
-engine (:func:`ams.sweep.run`: per-point cache, warm starts, joblib) and the
+(one unit amplitude for the envelope, unit angles per point; a point whose adaptive
+solution is worse than its sine solution is solved again from that one), through the
+sweep engine (:func:`ams.sweep.run`: per-point cache, warm starts, joblib) and the
 envelope sizing (:func:`ams.envelope.size_amplitude`, :func:`ams.envelope.knee`).
 
 Per point: RMS and peak motor torque (N m), Eq. 9 energy of the OCP cycle (J), the
@@ -18,22 +19,27 @@ SI units, angles in rad.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from . import cache, envelope, sweep
+from . import cache, envelope, ocp, springs, sweep
 from . import mechanism as mech
 from .machine import Machine, configs
 from .ocp import OcpResult
 from .rig.preset import breakeven_time
 from .spring_kinds import NoSpring, SineSpring
+from .sweep_points import fingerprint
 
-__all__ = ["CASES", "DesignRun", "fe_unit", "failures", "run_design"]
+__all__ = ["CASES", "REPAIR", "DesignRun", "fe_unit", "failures", "run_design"]
 
 #: The three cases of a design run.
 CASES = ("none", "sine", "adaptive")
+#: Relative RMS excess of the adaptive over the sine solution at a point above which
+#: the point is solved again from the sine solution (:func:`_from_sine`).
+REPAIR = 0.01
 
 
 @dataclass
@@ -45,7 +51,8 @@ class DesignRun:
     ``phi1``, ``phi2`` (rad), ``resultant`` (N m), ``resultant_phase`` (rad) of the
     adaptive spring; ``saving_per_rev`` (J), ``breakeven`` (s, inf if no saving);
     ``unit_amplitude`` (N m), ``sized`` (from the envelope sizing over the points that
-    can be driven without a spring, :func:`ams.envelope.knee`, or given),
+    can be driven without a spring: the smallest candidate at or above
+    :func:`ams.envelope.knee`, whose points are then in the cache; or given),
     ``sizing_amplitudes``, ``sizing_mean_rms``, ``sizing_worst_rms`` (N m),
     ``sizing_worst_ratio`` (K,) (empty if not sized); ``rotor_inertia`` (kg m^2, two
     units, Eq. 6), ``preset_energy`` (J); the FE unit (NaN if not available):
@@ -149,6 +156,35 @@ def _sizing(machine: Machine, drivable: list[bool], jobs: int, root: Path, progr
          "setup": machine.setup}, envelope.EnvelopeSizing, root=root)
 
 
+def _from_sine(machine: Machine, kind, adaptive: list, sine: list, root: Path) -> list:
+    """Where the adaptive spring's solution is worse than the sinusoidal spring's by more
+    than :data:`REPAIR` in RMS, solve the point again warm-started from the sine
+    solution with the unit angles that give its resultant (Eq. 4 inverse; the resultant
+    is capped at 2A): that spring torque is reachable, so this start can only help.
+    Cached under ``root``; the lower cost is kept."""
+    out = list(adaptive)
+    for i, (config, a, s) in enumerate(zip(configs(machine, kind), adaptive, sine, strict=True)):
+        if s is None or (a is not None and a.rms <= (1 + REPAIR) * s.rms):
+            continue
+        c = min(float(s.amplitude), 2 * kind.unit_amplitude)
+        design = np.array(springs.adaptive_phases(c, float(s.phase), kind.unit_amplitude,
+                                                  kind.order))
+        start = dataclasses.replace(s, design=design)
+
+        def solve(config=config, start=start) -> OcpResult:
+            return ocp.solve(config, machine.setup, warm_start=start)
+
+        try:
+            r = cache.get_or_compute("design_from_sine", solve,
+                                     {"config": config, "setup": machine.setup,
+                                      "start": fingerprint(s)}, OcpResult, root=root)
+        except (ocp.OcpSolveError, ValueError):
+            continue
+        if a is None or r.cost < a.cost:
+            out[i] = r
+    return out
+
+
 def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "design",
                progress: bool = True) -> tuple[DesignRun, dict[str, list[OcpResult | None]]]:
     """Run the design of ``machine`` (see the module docstring); points are cached under
@@ -170,13 +206,17 @@ def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "de
             if not finite:
                 amp = float(machine.size_candidates[-1])
             elif np.all(np.isfinite(sizing.mean_rms)):
-                amp = envelope.knee(sizing)
+                knee = envelope.knee(sizing)
+                amp = float(sizing.amplitudes[np.argmax(sizing.amplitudes >= knee - 1e-9)])
             else:
                 amp = float(sizing.amplitudes[int(np.nanargmin(sizing.mean_rms))])
         run["adaptive"] = sweep.run(configs(machine, envelope.adaptive_spring(amp, order)),
                                     machine.setup, jobs=jobs, root=root, progress=progress)
     n_pts = len(machine.rpm) * len(machine.theta_init)
     res = {c: list(run[c].results) if c in run else [None] * n_pts for c in CASES}
+    if machine.adaptive and machine.sine:
+        res["adaptive"] = _from_sine(machine, envelope.adaptive_spring(amp, order),
+                                     res["adaptive"], res["sine"], root)
     out = {}
     for c in CASES:
         t = run.get(c)

@@ -82,7 +82,7 @@ def fourbar_table(setup: Setup, n: int = 256, branch: int = 1) -> dict[str, np.n
 
 def write_table(path, table: dict[str, np.ndarray]) -> None:
     """Write a table as the CSV a machine file names (header ``angle,inertia,torque,
-    damping``)."""
+    damping``; rad, kg m^2, N m, N m s/rad)."""
     cols = np.column_stack([table[k] for k in ("angle", "inertia", "torque", "damping")])
     np.savetxt(path, cols, delimiter=",", header="angle,inertia,torque,damping", comments="",
                fmt="%.12g")

@@ -111,7 +111,8 @@ class LoadTerms:
 
 def fourier_coefficients(samples: Any, harmonics: int) -> tuple[float, np.ndarray, np.ndarray]:
     """``(a0, a, b)`` of ``a0 + sum_k a_k cos(k theta) + b_k sin(k theta)``, k = 1..
-    harmonics, fitted by least squares to samples on :func:`grid` (the truncated DFT)."""
+    harmonics, fitted by least squares to samples on :func:`grid` (the truncated DFT;
+    the coefficients have the samples' unit, theta in rad)."""
     y = np.asarray(samples, dtype=float)
     c = np.fft.rfft(y) / y.size
     return float(c[0].real), 2 * c[1:harmonics + 1].real, -2 * c[1:harmonics + 1].imag

@@ -57,7 +57,6 @@ def scorecard_values(recompute: bool = False) -> dict[str, float]:
         "machine.press_rms_reduction_sine": metrics.reduction(none, sine),
         "machine.press_rms_reduction_adaptive": metrics.reduction(none, ams),
         "machine.press_adaptive_vs_sine": 100 * (ams / sine - 1),
-        "machine.press_unit_amplitude": r.unit_amplitude,
         "machine.press_energy_reduction_min": float(np.nanmin(
             100 * (1 - r.adaptive_energy / r.none_energy))),
         "machine.press_breakeven_max": float(np.nanmax(r.breakeven)),
