@@ -145,12 +145,39 @@ def _label(path: Path, package_dir: Path) -> str:
     return f"{package_dir.name}/{path.relative_to(package_dir).as_posix()}"
 
 
+#: Results of :func:`dependencies` in this process, with the state of the files they
+#: were computed from (see :func:`_tree_state`).
+_MEMO: dict[tuple, tuple[tuple, dict[str, str]]] = {}
+
+
+def _tree_state(roots: tuple, package_dir: Path, data_dir: Path) -> tuple:
+    """(path, mtime, size) of every file a dependency search may read: the package's
+    sources, the model-input data and any file root."""
+    files = sorted(package_dir.rglob("*.py")) + data_files(data_dir)
+    files += [r for r in roots if isinstance(r, Path)]
+    return tuple((str(p), p.stat().st_mtime_ns, p.stat().st_size) for p in files)
+
+
 def dependencies(roots: Iterable[str | ModuleType | Path], package_dir: Path = PACKAGE,
                  data_dir: Path = DATA) -> dict[str, str]:
     """``{label: sha256}`` of the code and data the given modules depend on (see the
     module docstring): the roots themselves, every ``ams`` module they import
     transitively, and the data files those modules name. ``package_dir`` and
-    ``data_dir`` point at the repository to read (a temporary copy in the tests)."""
+    ``data_dir`` point at the repository to read (a temporary copy in the tests).
+    Repeated calls are answered from memory while no file changed (by mtime and size)."""
+    roots = tuple(roots)
+    key = (tuple(r if isinstance(r, str | Path) else r.__name__ for r in roots),
+           package_dir, data_dir)
+    state = _tree_state(roots, package_dir, data_dir)
+    hit = _MEMO.get(key)
+    if hit is not None and hit[0] == state:
+        return dict(hit[1])
+    result = _search(roots, package_dir, data_dir)
+    _MEMO[key] = (state, result)
+    return dict(result)
+
+
+def _search(roots: tuple, package_dir: Path, data_dir: Path) -> dict[str, str]:
     hashes: dict[str, str] = {}
     sources: dict[str, str] = {}
     followed: set[str] = set()

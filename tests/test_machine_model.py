@@ -11,11 +11,11 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from ams import design_report, design_run, ocp, sim
 from ams import drivetrain as dt
 from ams import machine as mc
 from ams import machine_examples as mex
 from ams import mechanism as mech
-from ams import ocp, sim
 from ams.params import default_setup
 from ams.results import fixed_spring
 from ams.scorecard_reference import REFERENCE
@@ -42,22 +42,29 @@ def test_fourier_fit_exact_on_a_trigonometric_polynomial():
     assert abs(float(f(0.7)) - float(ev.slope[0] * 0 + mech.evaluate(table, 0.7).slope)) < 1e-12
 
 
-def test_table3_through_the_machine_file():
-    """The paper's four-bar via examples/paper_fourbar.toml gives our Table 3 (no
-    spring and sine spring at 600 RPM, theta_init = 3.3 rad; the committed values of
-    data/scorecard_reference.json) to 1e-6."""
+@pytest.mark.results  # the report reads the FE unit design if it is committed
+def test_table3_through_the_machine_file(tmp_path):
+    """The paper's four-bar via examples/paper_fourbar.toml: the design run's report
+    gives our Table 3 (no spring and sine spring at 600 RPM, theta_init = 3.3 rad; the
+    committed values of data/scorecard_reference.json) to 1e-6, and the adaptive
+    spring's RMS against the sine spring's as the adaptive-spring chapter states it."""
     m = mc.load_machine(EXAMPLES / "paper_fourbar.toml")
     (cfg,) = mc.configs(m, SineSpring())
     book = fixed_spring.main_config()
     assert m.setup == default_setup()
     assert cfg.n == book.n and dataclasses.replace(cfg, intervals=None) == book
+    result, _ = design_run.run_design(m, root=tmp_path / "cache", progress=False)
+    design_report.write_report(m, result, tmp_path)
+    (p,) = json.loads((tmp_path / "design.json").read_text())["points"]
     ref = json.loads(REFERENCE.read_text())["rows"]
-    none, spring = ocp.solve(cfg.without_spring(), m.setup), ocp.solve(cfg, m.setup)
-    ours = {"rms_no_spring": none.rms, "rms_spring": spring.rms, "max_no_spring": none.peak,
-            "max_spring": spring.peak, "energy_no_spring": none.energy,
-            "energy_spring": spring.energy, "amplitude": spring.amplitude}
+    ours = {"rms_no_spring": p["none_rms_Nm"], "rms_spring": p["sine_rms_Nm"],
+            "max_no_spring": p["none_peak_Nm"], "max_spring": p["sine_peak_Nm"],
+            "energy_no_spring": p["none_energy_J"], "energy_spring": p["sine_energy_J"],
+            "amplitude": p["sine_amplitude_Nm"]}
     for key, value in ours.items():
         assert value == pytest.approx(ref[f"table3.{key}"], rel=1e-6), key
+    gap = abs(100 * (p["adaptive_rms_Nm"] / p["sine_rms_Nm"] - 1))
+    assert gap == pytest.approx(ref["adaptive.rms_vs_sine_600"], abs=1e-3)
 
 
 def test_table_sampled_from_the_fourbar_gives_the_same_optimum():
