@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cache, envelope, ocp, springs, sweep
+from . import angles, cache, envelope, ocp, springs, sweep
 from . import mechanism as mech
 from .machine import Machine, configs
 from .ocp import OcpResult
@@ -48,8 +48,9 @@ class DesignRun:
     (rad), ``weights``; per case c in :data:`CASES`: ``c_success``, ``c_rms``,
     ``c_peak`` (N m), ``c_energy`` (J per OCP cycle, Eq. 9), NaN where it failed, and
     ``c_message`` (the reason); ``sine_amplitude`` (N m), ``sine_phase`` (rad);
-    ``phi1``, ``phi2`` (rad), ``resultant`` (N m), ``resultant_phase`` (rad) of the
-    adaptive spring; ``saving_per_rev`` (J), ``breakeven`` (s, inf if no saving);
+    ``phi1``, ``phi2`` (rad, wrapped to one unit period ``[-pi/n, pi/n)``),
+    ``resultant`` (N m), ``resultant_phase`` (rad) of the adaptive spring;
+    ``saving_per_rev`` (J), ``breakeven`` (s, inf if no saving);
     ``unit_amplitude`` (N m), ``sized`` (from the envelope sizing over the points that
     can be driven without a spring: the smallest candidate at or above
     :func:`ams.envelope.knee`, whose points are then in the cache; or given),
@@ -134,6 +135,11 @@ def _load_curves(machine: Machine) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
     r = lk.transmission_ratio(theta, s.linkage, machine.branch)
     return theta, s.load.inertia * r * r, np.zeros_like(theta)
+
+
+def _wrapped(angle: float, order: int) -> float:
+    """A unit angle (rad) wrapped to one period of the unit, ``[-pi/n, pi/n)``."""
+    return angles.wrap(angle, 2 * np.pi / order) if np.isfinite(angle) else float("nan")
 
 
 def _column(results, field: str) -> np.ndarray:
@@ -252,7 +258,8 @@ def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "de
         theta_init=np.array([c.theta_init for c in configs(machine, NoSpring(order))]),
         weights=np.asarray(machine.weights, float) / sum(machine.weights), **out,
         sine_amplitude=_column(res["sine"], "amplitude"), sine_phase=_column(res["sine"], "phase"),
-        phi1=np.array([d[0] for d in design]), phi2=np.array([d[1] for d in design]),
+        phi1=np.array([_wrapped(d[0], order) for d in design]),
+        phi2=np.array([_wrapped(d[1], order) for d in design]),
         resultant=_column(res["adaptive"], "amplitude"),
         resultant_phase=_column(res["adaptive"], "phase"),
         saving_per_rev=saving, breakeven=breakeven, unit_amplitude=amp, sized=bool(sized),
