@@ -186,7 +186,8 @@ def write_report(machine: Machine, result: DesignRun, out: Path) -> dict[str, Pa
             "- FE unit: " + (f"axial length {result.fe_length * 1e3:.4g} mm per unit, rotor "
                              f"inertia {result.fe_rotor_inertia:.4g} kg m^2 for two (the 10 N m"
                              " design's cross-section scaled by Eq. 12)"
-                             if np.isfinite(result.fe_length) else "not available (the FE "
+                             if np.isfinite(float(result.fe_length))
+                             else "not available (the FE "
                              "design of the 10 N m unit is not in the cache)"), ""]
     if summ["failures"]:
         head += ["Points that cannot be driven within the limits:", ""]
