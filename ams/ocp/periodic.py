@@ -169,6 +169,9 @@ def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direc
     J_crank + inertia + J_l r^2`` (kg m^2), ``M' = dM/dtheta = 2 direction J_l r r'``
     and ``C = c_c + c_l r^2`` (N m s/rad); numpy or CasADi."""
     s = setup if setup is not None else default_setup()
+    if s.table is not None or s.coulomb is not None:
+        raise ValueError("the periodic OCP models the four-bar without Coulomb friction; "
+                         "this setup has a table load or Coulomb friction")
     kin = lk.kinematics(theta_init + direction * theta, s.linkage, branch)
     r, dr = kin.ratio, kin.ratio_slope
     jl = s.load.inertia
