@@ -14,7 +14,7 @@ import numpy as np
 from .checks import check_finite
 
 __all__ = [
-    "atan2", "cos", "fabs", "is_symbolic", "sin", "sqrt", "where",
+    "atan2", "cos", "fabs", "is_symbolic", "sin", "sqrt", "tanh", "where",
 ]
 
 _CASADI_TYPES = (ca.SX, ca.MX, ca.DM)
@@ -33,6 +33,11 @@ def sin(x: Any) -> Any:
 def cos(x: Any) -> Any:
     """Cosine of x (radians), numpy or CasADi."""
     return ca.cos(x) if is_symbolic(x) else np.cos(_finite(x, "x"))
+
+
+def tanh(x: Any) -> Any:
+    """Hyperbolic tangent of x, numpy or CasADi."""
+    return ca.tanh(x) if is_symbolic(x) else np.tanh(x)
 
 
 def sqrt(x: Any) -> Any:

@@ -179,6 +179,9 @@ def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direc
         check_number("theta_init (rad)", theta_init, positive=False)
         check_number("inertia (kg m^2)", inertia, allow_zero=True)
     check_choice("direction", direction, (1, -1))
+    if s.table is not None or s.coulomb is not None:
+        raise ValueError("the periodic OCP models the four-bar without Coulomb friction; "
+                         "this setup has a table load or Coulomb friction")
     kin = lk.kinematics(theta_init + direction * theta, s.linkage, branch)
     r, dr = kin.ratio, kin.ratio_slope
     jl = s.load.inertia
