@@ -37,7 +37,7 @@ def cos(x: Any) -> Any:
 
 def tanh(x: Any) -> Any:
     """Hyperbolic tangent of x, numpy or CasADi."""
-    return ca.tanh(x) if is_symbolic(x) else np.tanh(x)
+    return ca.tanh(x) if is_symbolic(x) else np.tanh(_finite(x, "x"))
 
 
 def sqrt(x: Any) -> Any:

@@ -152,6 +152,8 @@ def reduced_terms(theta: Any, omega: Any, p: Any, config: DrivetrainConfig,
 def load_inertia(theta: Any, config: DrivetrainConfig, setup: Setup | None = None) -> Any:
     """The load's inertia reflected to the crank axle in kg m^2 at motor angle theta
     (rad): ``J_l r^2`` for the four-bar, ``J(theta_linkage)`` for a table load."""
+    check_instance("config", config, DrivetrainConfig)
+    theta = _numbers("theta (rad)", theta)
     s = setup_or_default(setup)
     if s.table is not None:
         return mech.evaluate(s.table, linkage_angle(theta, config)).inertia

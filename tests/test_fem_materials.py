@@ -69,7 +69,7 @@ def test_bad_bh_curve_raises(b, h, match):
 
 
 def test_non_positive_permeability_raises():
-    with pytest.raises(ValueError, match="non-positive permeability"):
+    with pytest.raises(ValueError, match="mu_r .* must be positive"):
         LinearMaterial("x", 0.0)
-    with pytest.raises(ValueError, match="non-positive permeability"):
+    with pytest.raises(ValueError, match="mu_r .* must be positive"):
         MagnetMaterial("x", 1.2, -1.05)

@@ -184,10 +184,10 @@ TABLE: list[Entry] = [
     # an out-of-bounds entry of x is refused naming its field (e.g. "rotor.polarity[0]")
     Entry(design_space.check_vector, lambda: {"space": space(),
                                               "x": design_cost.symmetric_start(space())},
-          names={"x": ("rotor.", "stator.")}),
+          names={"x": ("rotor.", "stator.", "design vector")}),
     Entry(design_space.to_geometry, lambda: {"space": space(),
                                              "x": design_cost.symmetric_start(space())},
-          names={"x": ("rotor.", "stator.")}),
+          names={"x": ("rotor.", "stator.", "design vector")}),
     Entry(design_space.from_geometry, lambda: {
         "space": space(), "geometry": design_space.to_geometry(
             space(), design_cost.symmetric_start(space()))}),

@@ -278,6 +278,7 @@ TABLE: list[Entry] = [
           ("x", "x[0]", "u", "p", "config", "setup", "theta_init")),
     Entry(drivetrain.kinetic_energy, {"x": np.array([0.2, 5.0]), "p": P, "config": DCONF,
                                       "setup": None}, ("x", "x[1]", "p", "config", "setup")),
+    Entry(drivetrain.load_inertia, {"theta": 0.2, "config": DCONF, "setup": None}),
     Entry(drivetrain.dissipated_power, {"x": np.array([0.2, 5.0]), "config": DCONF,
                                         "setup": None}, ("x", "x[0]", "config", "setup")),
     Entry(drivetrain.dae_expressions, lambda: {"x": _dae_state(), "z": np.zeros(3), "u": 1.0,
@@ -306,7 +307,8 @@ TABLE: list[Entry] = [
         spring_kinds.FourierSeriesSpring(orders=(2, 4), rotor_inertia=5e-5))},
           ("d", "d.kind", "d.orders", "d.rotor_inertia")),
     # backend, angles
-    *[Entry(fn, {"x": 0.7}) for fn in (backend.sin, backend.cos, backend.sqrt, backend.fabs)],
+    *[Entry(fn, {"x": 0.7}) for fn in (backend.sin, backend.cos, backend.sqrt, backend.fabs,
+                                       backend.tanh)],
     Entry(backend.atan2, {"y": 0.7, "x": -0.2}),
     Entry(backend.where, {"condition": np.array([True, False]), "if_true": np.ones(2),
                           "if_false": np.zeros(2)}, ("if_true", "if_false")),

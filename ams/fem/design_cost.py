@@ -195,7 +195,6 @@ def evaluate(space: DesignSpace, wanted: np.ndarray, x: np.ndarray,
     ``mismatch = inf`` and the reason (a black box must not throw)."""
     check_instance("space", space, DesignSpace)
     wanted = check_vector("wanted (N m)", wanted, min_size=2)
-    x = check_vector("x", x, size=space.size)
     check_instance("spec", spec, MeshSpec)
     check_number("tol (-)", tol)
     t0 = time.perf_counter()

@@ -165,7 +165,6 @@ def _fields(space: DesignSpace, x: np.ndarray) -> dict[str, np.ndarray]:
 def check_vector(space: DesignSpace, x: np.ndarray) -> np.ndarray:
     """``x`` as a float array, or :class:`InfeasibleDesign` naming the first bad entry."""
     check_instance("space", space, DesignSpace)
-    x = check_vector_of("x", x)
     x = np.asarray(x, dtype=float)
     if x.shape != (space.size,):
         raise InfeasibleDesign(f"design vector must have {space.size} entries, got "
@@ -190,7 +189,6 @@ def to_geometry(space: DesignSpace, x: np.ndarray) -> SpringGeometry:
     overlapping neighbours, or for neighbours closer than ``space.min_gap``.
     """
     check_instance("space", space, DesignSpace)
-    x = check_vector_of("x", x)
     x = check_vector(space, x)
     fv = _fields(space, x)
     env = space.envelope

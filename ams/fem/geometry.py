@@ -62,8 +62,6 @@ class Magnet:
     material: MagnetMaterial = field(default_factory=magnet_42h)
 
     def __post_init__(self) -> None:
-        for name in ("center", "arc", "r_in", "r_out", "direction", "twist"):
-            check_number(f"{name} (m or rad)", getattr(self, name), positive=False)
         check_instance("material", self.material, MagnetMaterial)
         for name in ("center", "arc", "r_in", "r_out", "direction", "twist"):
             value = getattr(self, name)
@@ -129,7 +127,7 @@ class Part:
 
     def __post_init__(self) -> None:
         for name in ("r_in", "r_out", "iron_r_in", "iron_r_out"):
-            check_number(f"{name} (m)", getattr(self, name), allow_zero=True)
+            check_number(f"ring {name}", getattr(self, name), allow_zero=True)
         check_sequence("magnets", self.magnets, Magnet, min_size=0)
         if self.iron is not None:
             check_instance("iron", self.iron, (LinearMaterial, BHCurve))

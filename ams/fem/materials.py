@@ -105,8 +105,8 @@ class BHCurve:
         if np.any(np.diff(b) <= 0) or np.any(np.diff(h) <= 0):
             bad = int(np.flatnonzero((np.diff(b) <= 0) | (np.diff(h) <= 0))[0])
             raise ValueError(
-                f"B-H curve {self.name!r}: b and h must increase; not so between points {bad} "
-                f"and {bad + 1}: "
+                f"B-H curve {self.name!r} is not monotone (b and h must increase) between points "
+                f"{bad} and {bad + 1}: "
                 f"(B, H) = ({b[bad]}, {h[bad]}) -> ({b[bad + 1]}, {h[bad + 1]})"
             )
         slope = np.diff(b) / np.diff(h)

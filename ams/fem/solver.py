@@ -240,8 +240,6 @@ def solve(
     check_number("angle (rad)", angle, positive=False)
     if a0 is not None:
         a0 = check_finite(a0, "a0 (Wb/m)")
-        if a0.shape != (model.n_dof,):
-            raise ValueError(f"a0 must have the model's {model.n_dof} unknowns, got {a0.shape}")
     check_number("tol (-)", tol)
     check_integer("max_iter", max_iter, low=1, high=10**4)
     mesh = model.mesh
