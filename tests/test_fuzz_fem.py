@@ -215,12 +215,14 @@ TABLE: list[Entry] = [
     Entry(design_search.Evaluator, lambda: {"space": space(), "wanted": WANTED, "spec": COARSE,
                                             "tol": 1e-4, "n_jobs": 1, "log": False},
           ("space", "wanted", "spec", "tol", "n_jobs", "log")),
-    *[Entry(fn, lambda: {"space": space(), "wanted": WANTED,
-                         "x0": design_cost.smart_start(space(), WANTED), "max_evals": 2,
-                         "max_seconds": 60.0, "log": False, "spec": COARSE},
+    *[Entry(fn, lambda extra=extra: {"space": space(), "wanted": WANTED,
+                                     "x0": design_cost.smart_start(space(), WANTED),
+                                     "max_evals": 2, "max_seconds": 60.0, "log": False,
+                                     "spec": COARSE, **extra},
             ("space", "wanted", "x0", "max_evals", "max_seconds"),
             {"x0": ("rotor.", "stator.")}, seconds=120.0)
-      for fn in (design_search.run_scipy, design_search.run_nomad)],
+      for fn, extra in ((design_search.run_scipy, {}),
+                        (design_search.run_nomad, {"n_jobs": 1}))],
     Entry(femm_lua.femm_script, {"geometry": GEOM, "depth": 0.02, "angles": TH12[:3],
                                  "mesh_size": 5e-4}),
     Entry(drawing.draw_field, lambda: {**_axes(), "picture": {
