@@ -8,7 +8,9 @@ iteration uses the exact tangent of ``H = nu(|B|^2) B``::
     J_e = area * (nu G^T G + 2 nu'(|B|^2) (G^T grad A)(G^T grad A)^T),
 
 and a backtracking line search on the residual norm. Only the band triangles change with
-the rotor angle, so each angle costs one sparse addition and the factorisations. Each angle
+the rotor angle; numbered in the rotor's turned frame the matrix keeps one of two sparsity
+patterns, so the fill-reducing order and the symbolic analysis are done once per mesh and
+every factorisation is numerical only (:mod:`ams.fem.factor`). Each angle
 may start from the previous solution (warm start). A Newton iteration that does not reach
 the tolerance raises :class:`ConvergenceError` carrying its residual history.
 """
@@ -19,9 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
 
-from . import assemble
+from . import assemble, factor
 from .materials import MU0, BHCurve, LinearMaterial, Reluctivity, reluctivity
 from .mesh import BAND, IRON, MAGNET, PolarMesh, rotation_steps, triangles
 
@@ -64,7 +65,10 @@ class Model:
     curves: list[Reluctivity]
     curve_id: np.ndarray  # per triangle: index into curves, -1 if linear
     k_linear: sp.csr_matrix | None = None
+    iron: np.ndarray | None = None  # ids of the nonlinear (B-H curve) triangles
+    ke_linear: np.ndarray | None = None  # nu * kloc, zero on the nonlinear triangles
     _band_cache: dict = field(default_factory=dict)
+    _factors: factor.FactorCache = field(default_factory=factor.new_cache)
 
     @property
     def nonlinear(self) -> bool:
@@ -76,7 +80,7 @@ class Model:
 class Solution:
     """A solved field: rotor ``angle`` (rad) = ``k`` cells, nodal potential ``a`` (Wb/m,
     node order of the mesh), Newton ``iterations``, relative ``residuals`` and the number
-    of sparse LU ``factorisations``."""
+    of sparse LDL^T ``factorisations``."""
 
     angle: float
     k: int
@@ -140,8 +144,10 @@ def prepare(mesh: PolarMesh) -> Model:
     band = np.flatnonzero(mesh.side == BAND)
     model = Model(mesh, area, grad, kloc, nu, br, f, dof, n_dof, fixed, band,
                   assemble.pattern(dof[mesh.tri[fixed]], n_dof), curves, curve_id)
-    if not model.nonlinear:
-        model.k_linear = model.fixed_pattern.matrix(nu[fixed, None, None] * kloc[fixed])
+    lin = np.where(np.isnan(nu), 0.0, nu)
+    model.ke_linear = lin[:, None, None] * kloc
+    model.k_linear = model.fixed_pattern.matrix(model.ke_linear[fixed])
+    model.iron = np.flatnonzero(curve_id >= 0)
     return model
 
 
@@ -164,38 +170,36 @@ def _band_matrix(model: Model, k: int) -> tuple[sp.csr_matrix, np.ndarray]:
     return mat, dofs
 
 
-def _factor(mat: sp.csr_matrix, ordering: str = "MMD_AT_PLUS_A"):
-    """Sparse LU of a symmetric positive definite matrix (its CSR is its CSC), without
-    pivoting, in SuperLU's minimum-degree order on ``A + A^T`` (for these meshes 2-4 times
-    less fill, and time, than the default COLAMD). The order is recomputed per matrix:
-    a fixed order loses its quality as the band reconnects."""
-    csc = sp.csc_matrix((mat.data, mat.indices, mat.indptr), shape=mat.shape)
-    return splu(csc, permc_spec=ordering, diag_pivot_thresh=0.0,
-                options={"SymmetricMode": True})
+def _factor(model: Model, k: int, ke_iron: np.ndarray) -> factor.Factor:
+    """LDL^T of the global matrix: element matrices ``ke_iron`` on the nonlinear triangles,
+    the linear ones elsewhere, rotor turned by ``k`` cells (:mod:`ams.fem.factor`)."""
+    ke = model.ke_linear.copy()
+    ke[model.iron] = ke_iron
+    return factor.factorise(model._factors, model.mesh, model.dof, model.n_dof, k, ke)
 
 
 def _nonlinear_state(model: Model, a_nodes: np.ndarray):
-    """``nu`` and ``dnu/db2`` of every fixed element and ``grad A`` at nodal values."""
-    fx = model.fixed
-    tri = model.mesh.tri[fx]
-    g = np.einsum("eki,ei->ek", model.grad[fx], a_nodes[tri])  # grad A, (n, 2)
-    nu = model.nu[fx].copy()
-    dnu = np.zeros_like(nu)
-    cid = model.curve_id[fx]
+    """``nu`` and ``dnu/db2`` of every nonlinear element and its ``grad A`` at nodal values."""
+    ir = model.iron
+    g = np.einsum("eki,ei->ek", model.grad[ir], a_nodes[model.mesh.tri[ir]])  # (n, 2)
+    nu = np.empty(ir.size)
+    dnu = np.empty(ir.size)
+    cid = model.curve_id[ir]
     for i, curve in enumerate(model.curves):
         sel = cid == i
         nu[sel], dnu[sel] = curve(np.einsum("ek,ek->e", g[sel], g[sel]))
     return nu, dnu, g
 
 
-def _residual(model: Model, a_nodes: np.ndarray, band_mat: sp.csr_matrix,
+def _residual(model: Model, a_nodes: np.ndarray, lin_mat: sp.csr_matrix,
               state=None) -> tuple[np.ndarray, tuple]:
-    """Residual ``K(nu(a)) a - f`` on the free dofs (A), and the element state."""
+    """Residual ``K(nu(a)) a - f`` on the free dofs (A), and the nonlinear elements' state;
+    ``lin_mat`` is the matrix of all linear elements at this angle (band included)."""
     nu, dnu, g = state if state is not None else _nonlinear_state(model, a_nodes)
-    fx = model.fixed
-    re = (model.area[fx] * nu)[:, None] * np.einsum("eki,ek->ei", model.grad[fx], g)
-    r = assemble.scatter(model.dof[model.mesh.tri[fx]], re, model.n_dof)
-    r += band_mat @ to_dofs(model, a_nodes) - model.f
+    ir = model.iron
+    re = (model.area[ir] * nu)[:, None] * np.einsum("eki,ek->ei", model.grad[ir], g)
+    r = assemble.scatter(model.dof[model.mesh.tri[ir]], re, model.n_dof)
+    r += lin_mat @ to_dofs(model, a_nodes) - model.f
     return r, (nu, dnu, g)
 
 
@@ -223,7 +227,7 @@ def solve(
 ) -> Solution:
     """Solve the field with the rotor turned by ``angle`` (rad, a multiple of the cell).
 
-    Linear problems: one sparse LU solve. Nonlinear: Newton from ``a0`` (nodal values, e.g.
+    Linear problems: one sparse LDL^T solve. Nonlinear: Newton from ``a0`` (nodal values, e.g.
     the previous angle's solution; default: the linear solve with the initial reluctivity)
     until the residual norm, relative to the magnet load, is below ``tol``; backtracking
     line search halves the step until the residual decreases. Raises
@@ -235,20 +239,20 @@ def solve(
     fnorm = float(np.linalg.norm(model.f)) or 1.0
     if not model.nonlinear:
         mat = model.k_linear + band_mat
-        x = _factor(mat).solve(model.f)
+        x = _factor(model, k, np.zeros((0, 3, 3))).solve(model.f)
         res = float(np.linalg.norm(mat @ x - model.f)) / fnorm
         return Solution(float(angle), k, _to_nodes(model, x), 1, [res], 1)
-    fx = model.fixed
+    ir = model.iron
+    lin_mat = model.k_linear + band_mat
     if a0 is None:
-        nu0 = model.nu[fx].copy()
+        nu0 = np.empty(ir.size)
         for i, curve in enumerate(model.curves):
-            sel = model.curve_id[fx] == i
-            nu0[sel] = curve(np.zeros(1))[0][0]
-        mat = model.fixed_pattern.matrix(nu0[:, None, None] * model.kloc[fx]) + band_mat
-        a = _to_nodes(model, _factor(mat).solve(model.f))
+            nu0[model.curve_id[ir] == i] = curve(np.zeros(1))[0][0]
+        a = _to_nodes(model, _factor(model, k, nu0[:, None, None] * model.kloc[ir]
+                                     ).solve(model.f))
     else:
         a = np.array(a0, dtype=float)
-    r, state = _residual(model, a, band_mat)
+    r, state = _residual(model, a, lin_mat)
     history = [float(np.linalg.norm(r)) / fnorm]
     lu, fresh, fresh_ok, n_lu = None, False, False, 0
     for it in range(max_iter):
@@ -256,16 +260,16 @@ def solve(
             return Solution(float(angle), k, a, it, history, n_lu)
         if lu is None or not fresh_ok:
             nu, dnu, g = state
-            gt = np.einsum("eki,ek->ei", model.grad[fx], g)  # G^T grad A, (n, 3)
-            ke = nu[:, None, None] * model.kloc[fx] + (
-                2.0 * model.area[fx] * dnu)[:, None, None] * gt[:, :, None] * gt[:, None, :]
-            lu = _factor(model.fixed_pattern.matrix(ke) + band_mat)
+            gt = np.einsum("eki,ek->ei", model.grad[ir], g)  # G^T grad A, (n, 3)
+            ke = nu[:, None, None] * model.kloc[ir] + (
+                2.0 * model.area[ir] * dnu)[:, None, None] * gt[:, :, None] * gt[:, None, :]
+            lu = _factor(model, k, ke)
             fresh, n_lu = True, n_lu + 1
         step = _to_nodes(model, lu.solve(-r))
         s, r0 = 1.0, history[-1]
         while True:
             a_try = a + s * step
-            r_try, st_try = _residual(model, a_try, band_mat)
+            r_try, st_try = _residual(model, a_try, lin_mat)
             n_try = float(np.linalg.norm(r_try)) / fnorm
             if n_try < (1.0 - 1e-4 * s) * r0 or s < 1e-3:
                 break
