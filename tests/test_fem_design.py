@@ -118,8 +118,8 @@ def test_small_design_problem_end_to_end(wanted, tmp_path, monkeypatch):
                       spec=COARSE)
     start = dc.evaluate(space, wanted, x0, COARSE)
     assert 1 <= r.n_evals <= 26 and r.history.size == r.n_evals
-    assert np.all(np.diff(r.history) <= 0)  # best so far never worsens
-    assert r.best.mismatch < start.mismatch  # NOMAD flips polarities to find the sign
+    assert np.all(np.diff(r.costs) <= 0) and r.costs.size == r.n_evals  # never worsens
+    assert r.best.cost < start.cost  # NOMAD flips polarities to find the sign
     again = dc.evaluate(space, wanted, np.asarray(r.best.x), COARSE)
     assert again.match == pytest.approx(r.best.match, abs=1e-9)
     # the evaluation log resumes: the same run again solves nothing new
@@ -128,5 +128,5 @@ def test_small_design_problem_end_to_end(wanted, tmp_path, monkeypatch):
     assert r2.n_evals == 0 and r2.n_cached > 0 and r2.best.match == r.best.match
     s = dsr.run_scipy(space, wanted, dc.smart_start(space, wanted), max_evals=6, spec=COARSE,
                       log=False)
-    assert s.n_evals == 6 and s.best.match >= dc.evaluate(
-        space, wanted, dc.smart_start(space, wanted), COARSE).match
+    assert s.n_evals == 6 and s.best.cost <= dc.evaluate(
+        space, wanted, dc.smart_start(space, wanted), COARSE).cost

@@ -27,19 +27,14 @@ PLUMBING = ("ams.__main__", "ams.backend", "ams.cache", "ams.checks", "ams.cover
 #: the convex sizing and the FE design; editing a docstring recomputes their cached
 #: results, so they wait for the next change of those modules). Keep this list short.
 UNITS_PENDING = {
-    "ams.convex.path.path_problem", "ams.convex.path.solve_bound", "ams.fem.assemble.pattern",
-    "ams.fem.assemble.scatter", "ams.fem.design_cost.evaluate",
-    "ams.fem.design_search.Evaluator", "ams.fem.design_space.check_vector",
-    "ams.fem.design_space.from_geometry", "ams.fem.design_space.to_geometry",
+    "ams.convex.path.path_problem", "ams.convex.path.solve_bound",
     "ams.results.rig.sensitivity_settings", "ams.results.rig.trace",
     "ams.results.rig_ilc.ilc_study", "ams.rig.ilc.convergence_factor",
     "ams.rig.ilc.spectral_norm", "ams.rig.plant.initial_state",
 }
 #: Modules not yet in the API chapter (their docstrings were written for plain-text
 #: reading and need a pass for the reference build). Keep this list short.
-API_PENDING = {"ams.convex", "ams.rig", "ams.fem.design_cost", "ams.fem.design_search",
-               "ams.fem.design_space", "ams.fem.drawing", "ams.fem.femm_lua",
-               "ams.results.component_design"}
+API_PENDING = {"ams.convex", "ams.rig"}
 #: The protocol every results module implements (documented in ams.results).
 PROTOCOL = ("scorecard_values", "reproduce")
 #: Tokens that name a unit (or say there is none) in a docstring.

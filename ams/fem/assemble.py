@@ -79,7 +79,8 @@ class Pattern:
 
 
 def pattern(dofs: np.ndarray, n_dof: int) -> Pattern:
-    """Build the CSR pattern and scatter map of element matrices on ``dofs`` (n, 3)."""
+    """Build the CSR pattern and scatter map of element matrices on ``dofs`` (n, 3) (integer
+    ids, no units; the entries keep the units of the element matrices summed later)."""
     rows = np.repeat(dofs, 3, axis=1).reshape(-1)
     cols = np.tile(dofs, (1, 3)).reshape(-1)
     keep = (rows >= 0) & (cols >= 0)
@@ -95,7 +96,8 @@ def pattern(dofs: np.ndarray, n_dof: int) -> Pattern:
 
 
 def scatter(dofs: np.ndarray, fe: np.ndarray, n_dof: int) -> np.ndarray:
-    """Sum element vectors ``fe`` (n, 3) into a global vector on ``dofs`` (-1: dropped)."""
+    """Sum element vectors ``fe`` (n, 3) into a global vector on ``dofs`` (-1: dropped); the
+    result has the units of ``fe`` (A for loads and residuals)."""
     d = dofs.reshape(-1)
     keep = d >= 0
     return np.bincount(d[keep], weights=fe.reshape(-1)[keep], minlength=n_dof)

@@ -14,6 +14,20 @@ the energy between the deepest and the highest point of the spring's potential (
 
 A profile taken from a geometry's own FE torque gives that geometry ``l`` = the scale and a
 match of 100 %.
+
+**Magnet budget.** Eq. 10 alone rewards every bit of magnet that shapes the curve: left
+free, a search fills the envelope (the thickest magnets), and the rotor grows far heavier
+than the scaling law of Eq. 6 assumes. The paper sizes its nominal geometry by that law
+(Sec. 4.1): the magnet volume ``V_b = E_magnet / (eta E_rho)`` (Eq. 6a divided by the
+density), with ``E_magnet = A/n`` for ``A sin(n theta)`` (the reading of Eq. 6 that
+reproduces the paper's inertia; for any profile half its energy content ``E``). The design
+cost adds the relative excess of the magnet volume ``V = l * (magnet cross-section)`` (m^3)
+over that budget as an exact penalty::
+
+    cost = mismatch + max(0, V / V_b - 1),
+
+so a design within the budget is scored by its mismatch alone, and 1 % more magnet than
+the budget costs as much as 1 % of torque match.
 """
 
 from __future__ import annotations
@@ -24,7 +38,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import springs
-from .design_space import DesignSpace, InfeasibleDesign, make_vector, to_geometry
+from ..params import default_setup
+from .design_space import DesignSpace, InfeasibleDesign, magnet_area, make_vector, to_geometry
 from .mesh import MeshSpec, build_mesh
 from .solver import ConvergenceError, prepare
 from .torque import torque_curve
@@ -82,6 +97,18 @@ def torque_match(wanted: np.ndarray, torque_2d: np.ndarray) -> float:
     return 100.0 * max(0.0, 1.0 - mismatch(wanted, torque_2d)[0])
 
 
+def magnet_budget(wanted: np.ndarray) -> float:
+    """The magnet volume ``V_b`` (m^3) the Eq. 6 scaling law gives the wanted torque (N m):
+    ``E / 2 / (eta E_rho)`` with ``E`` its energy content (module docstring)."""
+    m = default_setup().magnet
+    return 0.5 * energy_content(wanted) / (m.utilisation * m.energy_density)
+
+
+def design_cost(mis: float, volume: float, budget: float) -> float:
+    """``mismatch + max(0, V / V_b - 1)`` (module docstring); volumes in m^3."""
+    return float(mis + max(0.0, volume / budget - 1.0))
+
+
 def wanted_sine(amplitude: float = 10.0, order: int = 2, n: int = N_FEM) -> np.ndarray:
     """The paper's wanted profile: ``A sin(n theta)`` (N m) at :func:`angles` (Sec. 4.1)."""
     return np.asarray(springs.sine_unit_torque(angles(n), amplitude, order))
@@ -118,7 +145,8 @@ def smart_start(space: DesignSpace, wanted: np.ndarray) -> np.ndarray:
     """The paper's smart initial guess: magnets at the wanted profile's attractors and
     repellers (shifts onto the zero crossings), alternating polarity on the stator and the
     opposite on the rotor (each pair repels at ``theta = 0``, a repeller), nominal coverage
-    0.8 and the largest thickness (the sizing law asks for more magnet than fits)."""
+    0.8 and the largest thickness (the most torque per metre, so the shortest unit by
+    Eq. 12; the magnet budget then trims it)."""
     att, rep = features(wanted)
     z = np.sort(np.concatenate([att, rep]))
     nominal = space.base + np.arange(space.n_magnets) * space.pitch
@@ -156,7 +184,8 @@ def random_start(space: DesignSpace, seed: int) -> np.ndarray:
 class Evaluation:
     """One candidate: its ``mismatch`` (Eq. 10, relative; ``inf`` if infeasible), ``match``
     (%), axial ``length`` (m, Eq. 12), 2D ``torque`` (N m/m), ``reason`` ('' if it ran),
-    wall ``seconds``."""
+    wall ``seconds``, magnet ``volume`` (m^3, at the length ``l``) and the ``cost`` the
+    searches minimise (mismatch plus the magnet-budget penalty; ``inf`` if infeasible)."""
 
     x: tuple[float, ...]
     mismatch: float
@@ -165,13 +194,18 @@ class Evaluation:
     torque: tuple[float, ...]
     reason: str
     seconds: float
+    volume: float = np.nan
+    cost: float = np.inf
 
 
 def evaluate(space: DesignSpace, wanted: np.ndarray, x: np.ndarray,
-             spec: MeshSpec = DESIGN_MESH, tol: float = DESIGN_TOL) -> Evaluation:
+             spec: MeshSpec = DESIGN_MESH, tol: float = DESIGN_TOL,
+             budget: float | None = None) -> Evaluation:
     """Map ``x`` to a geometry, mesh it, solve the ``len(wanted)`` angles warm-started and
-    score it. Never raises for a bad candidate: infeasible or failed ones come back with
-    ``mismatch = inf`` and the reason (a black box must not throw)."""
+    score it; ``budget`` is the magnet volume ``V_b`` (m^3; default :func:`magnet_budget`,
+    ``inf``: no budget). Never raises for a bad candidate: infeasible or failed ones come
+    back with ``mismatch = inf`` and the reason (a black box must not throw)."""
+    budget = magnet_budget(wanted) if budget is None else float(budget)
     t0 = time.perf_counter()
     xt = tuple(float(v) for v in x)
     try:
@@ -181,8 +215,10 @@ def evaluate(space: DesignSpace, wanted: np.ndarray, x: np.ndarray,
         mis, length = mismatch(wanted, tc.torque)
     except (InfeasibleDesign, ConvergenceError, ValueError) as err:
         return Evaluation(xt, np.inf, 0.0, np.nan, (), str(err), time.perf_counter() - t0)
+    vol = length * magnet_area(geom)
     return Evaluation(xt, mis, 100.0 * max(0.0, 1.0 - mis), length,
-                      tuple(float(v) for v in tc.torque), "", time.perf_counter() - t0)
+                      tuple(float(v) for v in tc.torque), "", time.perf_counter() - t0,
+                      vol, design_cost(mis, vol, budget))
 
 
 __all__ = [
@@ -192,9 +228,11 @@ __all__ = [
     "Evaluation",
     "angles",
     "axial_length",
+    "design_cost",
     "energy_content",
     "evaluate",
     "features",
+    "magnet_budget",
     "mismatch",
     "potential",
     "random_start",

@@ -1,6 +1,7 @@
 """Search of the component design (paper Sec. 4.1): NOMAD 4 and a SciPy alternative.
 
-Both minimise the Eq. 10 mismatch of :func:`ams.fem.design_cost.evaluate` over a
+Both minimise the design cost of :func:`ams.fem.design_cost.evaluate` (the Eq. 10
+mismatch plus the magnet-budget penalty) over a
 :class:`~ams.fem.design_space.DesignSpace` from a start vector, and stop on a number of
 evaluations or a wall time (NOMAD also on its own convergence: the mesh size falls below
 its tolerance).
@@ -39,6 +40,7 @@ from . import (
     assemble,
     design_cost,
     design_space,
+    factor,
     fields,
     geometry,
     materials,
@@ -51,7 +53,8 @@ from .design_space import DesignSpace
 from .mesh import MeshSpec
 
 #: Modules whose source is part of every evaluation-log key.
-CODE = (assemble, design_cost, design_space, fields, geometry, materials, mesh, solver, torque)
+CODE = (assemble, design_cost, design_space, factor, fields, geometry, materials, mesh, solver,
+        torque)
 LOG_DIR = cache.RESULTS.parent.parent / ".cache" / "design_evals"
 
 
@@ -61,11 +64,13 @@ class _Budget(Exception):
 
 @dataclass(frozen=True)
 class SearchResult:
-    """Outcome of one search: the ``best`` evaluation, ``history`` (best mismatch after each
+    """Outcome of one search: the ``best`` evaluation (lowest cost), ``history`` (the
+    mismatch of the lowest-cost candidate after each
     distinct candidate, new or from the log), ``n_evals`` (new candidates scored in this
     session), ``n_cached`` (found in the log), ``n_failed`` (infeasible or failed, of all
     distinct candidates), ``eval_seconds`` (sum of the solver times of all distinct
-    candidates, as logged), wall ``seconds`` of this session, ``stop``."""
+    candidates, as logged), wall ``seconds`` of this session, ``stop``, ``costs`` (the best
+    design cost after each distinct candidate)."""
 
     optimiser: str
     best: Evaluation
@@ -76,6 +81,7 @@ class SearchResult:
     eval_seconds: float
     seconds: float
     stop: str
+    costs: np.ndarray  # best cost after each distinct candidate (never rises)
 
     @property
     def n_distinct(self) -> int:
@@ -88,7 +94,9 @@ def _key(x: np.ndarray) -> str:
 
 
 class Evaluator:
-    """Scores candidates in batches (``n_jobs`` processes), with the per-evaluation log."""
+    """Scores candidates in batches (``n_jobs`` processes), with the per-evaluation log;
+    ``wanted`` is the wanted torque (N m) at the rotor angles, ``tol`` the Newton tolerance
+    (relative residual, -), evaluation times in s."""
 
     def __init__(self, space: DesignSpace, wanted: np.ndarray, spec: MeshSpec = DESIGN_MESH,
                  tol: float = DESIGN_TOL, n_jobs: int = 2, log: bool = True,
@@ -111,7 +119,9 @@ class Evaluator:
                         bad = bool(d["reason"])
                         ev = Evaluation(tuple(d["x"]), np.inf if bad else float(d["mismatch"]),
                                         d["match"], np.nan if bad else float(d["length"]),
-                                        tuple(d["torque"]), d["reason"], d["seconds"])
+                                        tuple(d["torque"]), d["reason"], d["seconds"],
+                                        np.nan if bad else float(d["volume"]),
+                                        np.inf if bad else float(d["cost"]))
                     except (ValueError, KeyError, TypeError):
                         continue  # a line cut short by a stopped run
                     self.seen[_key(ev.x)] = ev
@@ -119,6 +129,7 @@ class Evaluator:
         self.eval_seconds = 0.0
         self.asked: set[str] = set()
         self.history: list[float] = []
+        self.costs: list[float] = []
         self.best: Evaluation | None = None
         self.bar = tqdm(desc=progress, disable=progress is None, unit="eval")
         self.parallel = Parallel(n_jobs=n_jobs, backend="loky") if n_jobs > 1 else None
@@ -154,9 +165,10 @@ class Evaluator:
             self.asked.add(k)
             self.eval_seconds += ev.seconds
             self.n_failed += bool(ev.reason)
-            if self.best is None or ev.mismatch < self.best.mismatch:
+            if self.best is None or ev.cost < self.best.cost:
                 self.best = ev
             self.history.append(self.best.mismatch)
+            self.costs.append(self.best.cost)
             self.bar.update(1)
             self.bar.set_postfix(match=f"{self.best.match:.2f} %")
         return out
@@ -168,14 +180,17 @@ class Evaluator:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             d = {"x": ev.x, "mismatch": ev.mismatch if np.isfinite(ev.mismatch) else 1e300,
                  "match": ev.match, "length": ev.length if np.isfinite(ev.length) else -1.0,
-                 "torque": ev.torque, "reason": ev.reason, "seconds": ev.seconds}
+                 "torque": ev.torque, "reason": ev.reason, "seconds": ev.seconds,
+                 "volume": ev.volume if np.isfinite(ev.volume) else -1.0,
+                 "cost": ev.cost if np.isfinite(ev.cost) else 1e300}
             with open(self.path, "a") as fh:
                 fh.write(json.dumps(d) + "\n")
 
     def result(self, optimiser: str, seconds: float, stop: str) -> SearchResult:
         """The search's outcome so far."""
         return SearchResult(optimiser, self.best, np.asarray(self.history), self.n_new,
-                            self.n_cached, self.n_failed, self.eval_seconds, seconds, stop)
+                            self.n_cached, self.n_failed, self.eval_seconds, seconds, stop,
+                            np.asarray(self.costs))
 
 
 def run_nomad(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals: int = 300,
@@ -207,9 +222,9 @@ def run_nomad(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
                 out = ev.batch(xs)
                 ok = []
                 for k, e in enumerate(out):
-                    good = bool(np.isfinite(e.mismatch))
+                    good = bool(np.isfinite(e.cost))
                     if good:
-                        b.get_x(k).setBBO(repr(e.mismatch).encode("UTF-8"))
+                        b.get_x(k).setBBO(repr(e.cost).encode("UTF-8"))
                     ok.append(good)
                 return ok
             except Exception as err:  # PyNomad swallows exceptions: report and fail
@@ -243,7 +258,7 @@ def run_scipy(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
             if len(ev.asked) >= max_evals or time.perf_counter() - t0 > max_seconds:
                 raise _Budget
             e = ev.batch([full(z)])[0]
-            return e.mismatch if np.isfinite(e.mismatch) else 10.0
+            return e.cost if np.isfinite(e.cost) else 1e3
 
         stop = "converged (Powell tolerances)"
         try:

@@ -146,7 +146,9 @@ def _fields(space: DesignSpace, x: np.ndarray) -> dict[str, np.ndarray]:
 
 
 def check_vector(space: DesignSpace, x: np.ndarray) -> np.ndarray:
-    """``x`` as a float array, or :class:`InfeasibleDesign` naming the first bad entry."""
+    """``x`` as a float array (entries in the units of :data:`UNITS`: thickness in m, the
+    others fractions (-) or integers), or :class:`InfeasibleDesign` naming the first bad
+    entry."""
     x = np.asarray(x, dtype=float)
     if x.shape != (space.size,):
         raise InfeasibleDesign(f"design vector must have {space.size} entries, got "
@@ -165,7 +167,8 @@ def check_vector(space: DesignSpace, x: np.ndarray) -> np.ndarray:
 
 
 def to_geometry(space: DesignSpace, x: np.ndarray) -> SpringGeometry:
-    """The spring geometry of design vector ``x`` (see the module docstring).
+    """The spring geometry (radii in m, angles in rad) of design vector ``x`` (module
+    docstring; thickness in m, coverage and shift as fractions (-) of the pitch).
 
     Raises :class:`InfeasibleDesign` (with the reason) for a vector out of bounds, for
     overlapping neighbours, or for neighbours closer than ``space.min_gap``.
@@ -206,7 +209,8 @@ def to_geometry(space: DesignSpace, x: np.ndarray) -> SpringGeometry:
 
 
 def from_geometry(space: DesignSpace, geometry: SpringGeometry) -> np.ndarray:
-    """The design vector of a geometry made by :func:`to_geometry` (its inverse)."""
+    """The design vector of a geometry made by :func:`to_geometry` (its inverse): thickness
+    in m, coverage and shift as fractions (-) of the pitch, polarity 0 or 1."""
     out = []
     for k, part in enumerate((geometry.rotor, geometry.stator)):
         if len(part.magnets) != space.n_magnets:

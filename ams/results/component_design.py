@@ -1,6 +1,7 @@
 """Results of the component-design chapter (paper Sec. 4.1-4.2, Table 4, Figures 10, 12):
 the FE design of one rotor-stator unit with NOMAD, the optimiser comparison, the sunk-magnet
-harmonic, two FE units in series, the rotor inertia and a two-harmonic target.
+harmonic, two FE units in series, the rotor inertia, a two-harmonic target and the 3D
+end-effect cross-check of the optimised unit's magnets (magpylib).
 
 Searches are cached through :func:`ams.cache.get_or_compute` (``data/results/design_*``);
 their timings are those of the machine that made the cache. Torques: N m (2D ones N m/m),
@@ -21,6 +22,7 @@ from ..fem import design_cost as dc
 from ..fem import design_search as dsr
 from ..fem import design_space as dsp
 from ..fem import fields
+from ..fem import magnets3d as m3d
 from ..fem.materials import MATERIALS
 from ..fem.mesh import build_mesh, global_xy, triangles
 from ..fem.solver import prepare, solve
@@ -28,6 +30,8 @@ from ..fem.torque import torque_curve
 from ..params import default_setup
 
 CODE = dsr.CODE + (dsr, fourier, springs, targets, sys.modules[__name__])
+CODE_3D = CODE + (m3d,)
+END_ANGLES = (np.pi / 8, np.pi / 4)  # rotor angles (rad) of the 3D cross-check
 AMPLITUDE = 10.0  # N m, one unit (Sec. 4.1)
 MAIN_EVALS, MAIN_SECONDS = 100, 900.0  # the NOMAD run from the smart start (a time cap
 #: for safety only: the budget is in evaluations, so the result does not depend on the load)
@@ -79,7 +83,8 @@ class DesignRun:
     (match % per distinct candidate), ``n_evals`` distinct candidates (``n_failed`` of
     them infeasible or failed), ``eval_seconds`` their summed solver time, ``seconds`` the
     wall time of the session that finished the run (less than the run's if it resumed
-    from the evaluation log: ``n_resumed`` candidates came from it), ``stop``."""
+    from the evaluation log: ``n_resumed`` candidates came from it), ``stop``; the best
+    design's magnet ``volume`` and the scaling law's ``budget`` (m^3, Eq. 6)."""
 
     optimiser: str
     start: str
@@ -97,6 +102,8 @@ class DesignRun:
     n_resumed: int
     start_match: float
     stop: str
+    volume: float
+    budget: float
 
 
 def _run(name: str, wanted: np.ndarray, start: str, evals: int, seconds: float,
@@ -111,7 +118,7 @@ def _run(name: str, wanted: np.ndarray, start: str, evals: int, seconds: float,
     return DesignRun(r.optimiser, start, np.asarray(b.x), b.match, b.length, dc.angles(),
                      np.asarray(b.torque), wanted, 100 * np.maximum(0, 1 - r.history),
                      r.n_distinct, r.n_failed, r.eval_seconds, r.seconds, r.n_cached,
-                     start_ev.match, r.stop)
+                     start_ev.match, r.stop, b.volume, dc.magnet_budget(wanted))
 
 
 def _cached_run(key: str, wanted, optimiser, start, evals, seconds, recompute) -> DesignRun:
@@ -159,7 +166,7 @@ class Sunk:
     4th to the 2nd order (%), the depth where it equals the prototype's 1.8/8.8 and the
     ratio recomputed at that depth; two units in series (N m, axial length of the design)
     at phi = (0, 0) and (0, pi/2) from the FE, beside Eq. 13; the design mesh's pointwise
-    error (% of amplitude) against a twice finer mesh."""
+    error (% of amplitude) against a three times finer mesh."""
 
     depths: np.ndarray
     torque: np.ndarray
@@ -197,7 +204,7 @@ def _sunk() -> Sunk:
     a = harmonic_amplitudes(at)
     k = len(at) // 4  # pi/2 in samples
     series = [run.length * (at + np.roll(at, -s)) for s in (0, k)]
-    fine = _curve(geometry_of(run), dc.DESIGN_MESH.refined(2))
+    fine = _curve(geometry_of(run), dc.DESIGN_MESH.refined(3))
     err = 100 * np.max(np.abs(run.torque - fine)) / np.max(np.abs(fine))
     th = dc.angles()
     return Sunk(depths, curves, ratio, d, float(100 * a[4] / a[2]), series[0], series[1],
@@ -228,6 +235,18 @@ def rotor_inertia(run: DesignRun | None = None) -> dict[str, float]:
             "eq6_magnet_volume": float(springs.magnet_energy(AMPLITUDE, 2)
                                        / (setup.magnet.utilisation
                                           * setup.magnet.energy_density))}
+
+
+def end_effect(recompute: bool = False) -> m3d.EndEffect:
+    """The optimised unit's magnets without iron in 3D (magpylib) at the design's axial
+    length, against the 2D ironless torque times that length, at :data:`END_ANGLES` (rad),
+    with the long-spring check (cached)."""
+    run = design()
+    return cache.get_or_compute(
+        "design_end_effect", lambda: m3d.end_effect(geometry_of(run), run.length,
+                                                    np.asarray(END_ANGLES)),
+        {"x": run.x, "length": run.length, "angles": END_ANGLES}, m3d.EndEffect,
+        code=CODE_3D, recompute=recompute)
 
 
 def field_picture(run: DesignRun | None = None, angle: float = np.pi / 4) -> dict:
@@ -262,12 +281,16 @@ def scorecard_values(recompute: bool = False) -> dict[str, float]:
     """Our values of the ``design.*`` rows."""
     run = design(recompute)
     s = sunk(recompute)
+    e = end_effect(recompute)
     return {"design.torque_match": run.match,
             "design.fourth_order_ratio": s.ratio_at_depth,
             "design.min_setting_peak_fe": float(np.max(np.abs(s.series_min))),
             "design.rotor_inertia": rotor_inertia(run)["fe_design"],
             "design.seconds": run.seconds,
-            "design.mesh_error": s.mesh_error}
+            "design.mesh_error": s.mesh_error,
+            "design.magnet_volume_ratio": run.volume / run.budget,
+            "design.end_effect_factor": e.factor,
+            "design.end_effect_long_limit": float(e.t3d_long[0] / e.t2d[0])}
 
 
 def reproduce() -> None:
@@ -276,6 +299,7 @@ def reproduce() -> None:
     sunk(recompute=True)
     comparison(recompute=True)
     two_harmonic(recompute=True)
+    end_effect(recompute=True)
 
 
 __all__ = [
@@ -284,6 +308,7 @@ __all__ = [
     "comparison",
     "comparison_rows",
     "design",
+    "end_effect",
     "field_picture",
     "fourbar_target",
     "reproduce",
