@@ -130,3 +130,20 @@ def test_small_design_problem_end_to_end(wanted, tmp_path, monkeypatch):
                       log=False)
     assert s.n_evals == 6 and s.best.cost <= dc.evaluate(
         space, wanted, dc.smart_start(space, wanted), COARSE).cost
+
+
+def test_magnet_budget_is_eq6_and_the_penalty_charges_only_the_excess(wanted):
+    # Eq. 6 with E_magnet = A/n for 10 sin(2 theta): 5 J / (0.6 * 668 kJ/m^3)
+    assert dc.magnet_budget(dc.wanted_sine(10.0, 2)) == pytest.approx(5.0 / (0.6 * 668e3),
+                                                                       rel=1e-3)
+    assert dc.design_cost(0.05, 0.5e-5, 1e-5) == pytest.approx(0.05)  # within the budget
+    assert dc.design_cost(0.05, 1.2e-5, 1e-5) == pytest.approx(0.25)  # 20 % over
+    space = small_space(wanted)
+    x = dc.smart_start(space, wanted)
+    ev = dc.evaluate(space, wanted, x, COARSE)
+    geom = dsp.to_geometry(space, x)
+    assert ev.volume == pytest.approx(ev.length * dsp.magnet_area(geom), rel=1e-12)
+    free = dc.evaluate(space, wanted, x, COARSE, budget=np.inf)
+    assert free.cost == pytest.approx(free.mismatch) and free.match == ev.match
+    tight = dc.evaluate(space, wanted, x, COARSE, budget=0.5 * ev.volume)
+    assert tight.cost == pytest.approx(tight.mismatch + 1.0)
