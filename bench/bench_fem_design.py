@@ -1,16 +1,20 @@
 """Speed of the FE component design against its goals (run with ``make bench``).
 
 * one candidate evaluation (36 angles, nonlinear M-19 / 42H, the design mesh, whose torque
-  error is checked pointwise against a twice finer mesh) <= 0.5 s;
+  error is checked pointwise against a three times finer mesh) <= 0.5 s (median of 5);
 * a 91-angle nonlinear torque curve of the verification spring with the second-order
   amplitude within 0.05 % of the fine reference <= 1.5 s;
 * the full NOMAD design run from the smart start <= 180 s wall on 2 cores (read from the
   result cache: it is the run that made the cached design; rerun with
   ``python -m ams reproduce component_design``), with FEMM's cost for the same work.
+
+The machine's load (``os.getloadavg``) is printed first: timings on a shared machine are
+upper bounds.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -37,26 +41,33 @@ def _a2(curve: np.ndarray) -> float:
 
 def main() -> int:
     """Measure, print the ratios to the goals; exit status 1 if a goal is missed."""
+    load = os.getloadavg()
+    print(f"load average (1, 5, 15 min): {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on "
+          f"{os.cpu_count()} cores")
     space, wanted = cd.sine_space()
-    x = dc.smart_start(space, wanted)
+    run = cd.design()
+    x = run.x
     dc.evaluate(space, wanted, x)  # warm up (imports, B-H interpolant)
-    times = [dc.evaluate(space, wanted, x).seconds for _ in range(3)]
+    times = [dc.evaluate(space, wanted, x).seconds for _ in range(5)]
     t_eval = float(np.median(times))
     acc = cd.sunk().mesh_error
     print(f"one candidate evaluation : {t_eval:.3f} s ({dc.N_FEM} angles, mesh "
           f"{dc.DESIGN_MESH}) -> {t_eval / GOAL_EVAL:.2f} x goal ({GOAL_EVAL} s)")
-    print(f"its torque accuracy      : {acc:.3f} % of amplitude vs a twice finer mesh "
+    print(f"its torque accuracy      : {acc:.3f} % of amplitude (pointwise) vs a 3x finer mesh "
           f"-> {acc / GOAL_ACCURACY:.2f} x goal ({GOAL_ACCURACY} %)")
-    model = prepare(build_mesh(fv.nonlinear_spring(), fv.FAST))
-    t0 = time.perf_counter()
-    tc = torque_curve(model, np.deg2rad(fv.CURVE_DEG), tol=dc.DESIGN_TOL, with_maxwell=False)
-    t_curve = time.perf_counter() - t0
+    curves = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        model = prepare(build_mesh(fv.nonlinear_spring(), fv.FAST))
+        tc = torque_curve(model, np.deg2rad(fv.CURVE_DEG), tol=dc.DESIGN_TOL,
+                          with_maxwell=False)
+        curves.append(time.perf_counter() - t0)
+    t_curve = float(np.median(curves))
     ref = fv.nonlinear().torque_fine  # 4-degree steps over [0, 180] deg
     a2_err = 100 * abs(_a2(tc.torque[:-1]) / _a2(ref[:-1]) - 1)
     print(f"91-angle nonlinear curve : {t_curve:.2f} s on {fv.FAST} "
           f"-> {t_curve / GOAL_CURVE:.2f} x goal ({GOAL_CURVE} s); A2 error {a2_err:.3f} % "
           f"-> {a2_err / GOAL_A2:.2f} x goal ({GOAL_A2} %)")
-    run = cd.design()
     per = run.seconds / max(run.n_evals, 1)
     femm = [run.n_evals * dc.N_FEM * s / 60 for s in FEMM_SECONDS_PER_ANGLE]
     print(f"NOMAD design run (cached): {run.n_evals} evaluations in {run.seconds:.0f} s "

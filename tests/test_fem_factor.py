@@ -12,6 +12,7 @@ from ams.fem.materials import load_bh_curve
 from ams.fem.mesh import MeshSpec, build_mesh, triangles
 from ams.fem.solver import prepare
 
+
 def _assembled(model, k, ke):
     """The global matrix assembled from scratch (COO sum) at rotor step ``k``."""
     d = model.dof[triangles(model.mesh, k)]

@@ -7,10 +7,10 @@ label ``j + k``): the band then connects the same labels at every angle, and the
 own triangles are the pattern of the unturned rotor shifted by ``k`` cells. The structured
 mesh alternates its diagonals from cell to cell, so for an even ``n_theta`` every even
 ``k`` gives one and the same pattern and every odd ``k`` another. For these two patterns the
-fill-reducing order (AMD) and the elimination tree are computed once (QDLDL,
-:cite:`stellato2020osqp`); each factorisation is then numerical only. The matrices are
-symmetric positive definite (the Newton tangent of a monotone B-H curve is), so no
-pivoting is needed.
+fill-reducing order (AMD) and the elimination tree are computed once (QDLDL, the
+factorisation inside OSQP, Stellato et al. 2020); each factorisation is then numerical
+only. The matrices are symmetric positive definite (the Newton tangent of a monotone B-H
+curve is), so no pivoting is needed.
 
 :func:`factorise` takes element matrices (n_triangles, 3, 3) in the mesh's element order
 and returns a :class:`Factor` whose :meth:`Factor.solve` works in the solver's dof order.

@@ -3,10 +3,10 @@
 A 2D model (ours, and FEMM's in the paper) treats the spring as infinitely long and scales
 its torque per metre by the axial length ``l`` (Eq. 10-12): the field that leaks out of
 the two end faces is ignored. Here the rotor and stator magnets of a geometry are built in
-3D with :cite:`ortner2020magpylib` as ring segments of height ``l`` centred on ``z = 0``,
-without the back irons (magpylib computes the fields of magnets in free space), and the
-torque about the axis on the rotor's magnets is compared with the 2D torque of the same
-magnets without iron times ``l``:
+3D with magpylib (Ortner and Coliado Bandeira 2020) as ring segments of height ``l``
+centred on ``z = 0``, without the back irons (magpylib computes the fields of magnets in
+free space), and the torque about the axis on the rotor's magnets is compared with the
+2D torque of the same magnets without iron times ``l``:
 
     end-effect factor = T_3D(l) / (l T_2D),
 

@@ -229,6 +229,7 @@ def rotor_inertia(run: DesignRun | None = None) -> dict[str, float]:
     j_iron = iron_density() * np.pi / 2 * (r.iron_r_out**4 - r.iron_r_in**4)
     setup = default_setup()
     return {"fe_design": float(run.length * (j_mag + j_iron)),
+            "magnets": float(run.length * j_mag), "iron": float(run.length * j_iron),
             "eq6_unit": float(springs.rotor_inertia(AMPLITUDE, 2)),
             "table1": float(setup.spring.prototype_rotor_inertia),
             "magnet_volume": float(run.length * dsp.magnet_area(g)),
@@ -247,6 +248,18 @@ def end_effect(recompute: bool = False) -> m3d.EndEffect:
                                                     np.asarray(END_ANGLES)),
         {"x": run.x, "length": run.length, "angles": END_ANGLES}, m3d.EndEffect,
         code=CODE_3D, recompute=recompute)
+
+
+FEMM_SCRIPT = cache.RESULTS.parent / "femm" / "optimised_unit.lua"  # written by reproduce
+
+
+def femm_export(run: DesignRun | None = None) -> str:
+    """The optimised unit as a FEMM 4.2 Lua script (:mod:`ams.fem.femm_lua`): its axial
+    length (m) as FEMM's depth, the 36 rotor angles (rad) of the design, 0.5 mm mesh."""
+    from ..fem.femm_lua import femm_script
+
+    run = run if run is not None else design()
+    return femm_script(geometry_of(run), run.length, run.angles)
 
 
 def field_picture(run: DesignRun | None = None, angle: float = np.pi / 4) -> dict:
@@ -300,15 +313,19 @@ def reproduce() -> None:
     comparison(recompute=True)
     two_harmonic(recompute=True)
     end_effect(recompute=True)
+    FEMM_SCRIPT.parent.mkdir(parents=True, exist_ok=True)
+    FEMM_SCRIPT.write_text(femm_export())
 
 
 __all__ = [
+    "FEMM_SCRIPT",
     "DesignRun",
     "Sunk",
     "comparison",
     "comparison_rows",
     "design",
     "end_effect",
+    "femm_export",
     "field_picture",
     "fourbar_target",
     "reproduce",
