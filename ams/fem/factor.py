@@ -70,7 +70,7 @@ class Factor:
     perm: np.ndarray
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        """``x`` with ``K x = rhs`` (both in the solver's dof order)."""
+        """``x`` (Wb/m) with ``K x = rhs`` (A), both in the solver's dof order."""
         b = np.empty_like(rhs)
         b[self.perm] = rhs
         return self.solver.solve(b)[self.perm]
@@ -130,8 +130,9 @@ def _positions(cache: FactorCache, mesh: PolarMesh, dof: np.ndarray, n_dof: int,
 
 def factorise(cache: FactorCache, mesh: PolarMesh, dof: np.ndarray, n_dof: int, k: int,
               ke: np.ndarray) -> Factor:
-    """Factorise the global matrix of element matrices ``ke`` (all triangles, mesh order)
-    with the rotor turned by ``k`` cells; ``dof`` maps node -> free dof (-1: Dirichlet)."""
+    """Factorise the global matrix of element matrices ``ke`` (all triangles, mesh order;
+    in m/H: reluctivity times the dimensionless ``area G^T G``) with the rotor turned by
+    ``k`` cells; ``dof`` maps node -> free dof (-1: Dirichlet)."""
     pat, pos, perm = _positions(cache, mesh, dof, n_dof, k)
     flat = pos >= 0
     data = np.bincount(pos[flat], weights=ke.reshape(-1)[flat], minlength=pat.keys.size)

@@ -36,7 +36,7 @@ AMPLITUDE = 10.0  # N m, one unit (Sec. 4.1)
 MAIN_EVALS, MAIN_SECONDS = 100, 900.0  # the NOMAD run from the smart start (a time cap
 #: for safety only: the budget is in evaluations, so the result does not depend on the load)
 CMP_EVALS, CMP_SECONDS = 15, 600.0  # each run of the optimiser comparison
-SINK_MM = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0)  # sinking depths (mm) of the Sec. 4.2 sweep,
+SINK_MM = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)  # sinking depths (mm), Sec. 4.2 sweep:
 #: those below the thinnest magnet, and the thinnest magnet
 PROTOTYPE_RATIO = 1.8 / 8.8  # Eq. 13: 4th over 2nd order of the prototype
 
