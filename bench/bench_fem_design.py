@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from ams.fem import design_cost as dc
-from ams.fem.mesh import build_mesh
+from ams.fem.mesh import MeshSpec, build_mesh
 from ams.fem.solver import prepare
 from ams.fem.torque import torque_curve
 from ams.results import component_design as cd
@@ -32,7 +32,10 @@ GOAL_ACCURACY = 0.5  # % pointwise torque error of the design mesh
 GOAL_CURVE = 1.5  # s per 91-angle curve
 GOAL_A2 = 0.05  # % error of the second-order amplitude
 GOAL_RUN = 180.0  # s for the design run
-FEMM_SECONDS_PER_ANGLE = (4.1, 4.6)  # xfemm, nonlinear, comparable 2-pole-pair geometry
+FEMM_SECONDS_PER_ANGLE = (4.1, 4.6)
+#: Mesh of the 91-angle goal: the A2 error is angular (180 cells: 0.08 %), so 1-degree
+#: cells with the design mesh's radial size.
+CURVE_MESH = MeshSpec(n_theta=360, h_r=1.0e-3, grading=0.3, n_gap=3)  # xfemm, nonlinear, comparable 2-pole-pair geometry
 
 
 def _a2(curve: np.ndarray) -> float:
@@ -58,14 +61,15 @@ def main() -> int:
     curves = []
     for _ in range(3):
         t0 = time.perf_counter()
-        model = prepare(build_mesh(fv.nonlinear_spring(), fv.FAST))
+        model = prepare(build_mesh(fv.nonlinear_spring(), CURVE_MESH))
         tc = torque_curve(model, np.deg2rad(fv.CURVE_DEG), tol=dc.DESIGN_TOL,
                           with_maxwell=False)
         curves.append(time.perf_counter() - t0)
     t_curve = float(np.median(curves))
     ref = fv.nonlinear().torque_fine  # 4-degree steps over [0, 180] deg
     a2_err = 100 * abs(_a2(tc.torque[:-1]) / _a2(ref[:-1]) - 1)
-    print(f"91-angle nonlinear curve : {t_curve:.2f} s on {fv.FAST} "
+    print(f"91-angle nonlinear curve : {t_curve:.2f} s (median of 3, meshing included) on "
+          f"{CURVE_MESH} "
           f"-> {t_curve / GOAL_CURVE:.2f} x goal ({GOAL_CURVE} s); A2 error {a2_err:.3f} % "
           f"-> {a2_err / GOAL_A2:.2f} x goal ({GOAL_A2} %)")
     per = run.seconds / max(run.n_evals, 1)
