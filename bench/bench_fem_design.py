@@ -32,10 +32,10 @@ GOAL_ACCURACY = 0.5  # % pointwise torque error of the design mesh
 GOAL_CURVE = 1.5  # s per 91-angle curve
 GOAL_A2 = 0.05  # % error of the second-order amplitude
 GOAL_RUN = 180.0  # s for the design run
-FEMM_SECONDS_PER_ANGLE = (4.1, 4.6)
+FEMM_SECONDS_PER_ANGLE = (4.1, 4.6)  # xfemm, nonlinear, comparable 2-pole-pair geometry
 #: Mesh of the 91-angle goal: the A2 error is angular (180 cells: 0.08 %), so 1-degree
 #: cells with the design mesh's radial size.
-CURVE_MESH = MeshSpec(n_theta=360, h_r=1.0e-3, grading=0.3, n_gap=3)  # xfemm, nonlinear, comparable 2-pole-pair geometry
+CURVE_MESH = MeshSpec(n_theta=360, h_r=1.0e-3, grading=0.3, n_gap=3)
 
 
 def _a2(curve: np.ndarray) -> float:
