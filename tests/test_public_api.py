@@ -23,19 +23,10 @@ PLUMBING = ("ams.__main__", "ams.backend", "ams.cache", "ams.checks", "ams.cover
             "ams.dependencies", "ams.drawings", "ams.plots", "ams.scorecard",
             "ams.scorecard_reference", "ams.sweep", "ams.sweep_cli", "ams.sweep_grid",
             "ams.sweep_points", "ams.sweep_table", "ams.angles")
-#: Public callables whose docstrings do not name units yet (they landed with the rig,
-#: the convex sizing and the FE design; editing a docstring recomputes their cached
-#: results, so they wait for the next change of those modules). Keep this list short.
-UNITS_PENDING = {
-    "ams.fem.assemble.pattern", "ams.fem.assemble.scatter", "ams.fem.design_cost.evaluate",
-    "ams.fem.design_search.Evaluator", "ams.fem.design_space.check_vector",
-    "ams.fem.design_space.from_geometry", "ams.fem.design_space.to_geometry",
-}
-#: Modules not yet in the API chapter (their docstrings were written for plain-text
-#: reading and need a pass for the reference build). Keep this list short.
-API_PENDING = {"ams.fem.design_cost", "ams.fem.design_search",
-               "ams.fem.design_space", "ams.fem.drawing", "ams.fem.femm_lua",
-               "ams.results.component_design"}
+#: Public callables whose docstrings do not name units yet. Keep this list empty.
+UNITS_PENDING: set[str] = set()
+#: Modules not yet in the API chapter. Keep this list empty.
+API_PENDING: set[str] = set()
 #: The protocol every results module implements (documented in ams.results).
 PROTOCOL = ("scorecard_values", "reproduce")
 #: Tokens that name a unit (or say there is none) in a docstring.

@@ -118,8 +118,8 @@ class Pattern:
 
 
 def pattern(dofs: np.ndarray, n_dof: int) -> Pattern:
-    """Build the CSR pattern and scatter map of element matrices on ``dofs`` (n, 3;
-    -1 marks a fixed node, left out)."""
+    """Build the CSR pattern and scatter map of element matrices on ``dofs`` (n, 3) (integer
+    ids, no units; the entries keep the units of the element matrices summed later)."""
     n_dof = check_integer("n_dof", n_dof, low=1, high=10**9)
     dofs = _check_index("dofs", dofs, n_dof, low=-1)
     rows = np.repeat(dofs, 3, axis=1).reshape(-1)
@@ -137,7 +137,8 @@ def pattern(dofs: np.ndarray, n_dof: int) -> Pattern:
 
 
 def scatter(dofs: np.ndarray, fe: np.ndarray, n_dof: int) -> np.ndarray:
-    """Sum element vectors ``fe`` (n, 3) into a global vector on ``dofs`` (-1: dropped)."""
+    """Sum element vectors ``fe`` (n, 3) into a global vector on ``dofs`` (-1: dropped); the
+    result has the units of ``fe`` (A for loads and residuals)."""
     n_dof = check_integer("n_dof", n_dof, low=1, high=10**9)
     dofs = _check_index("dofs", dofs, n_dof, low=-1)
     fe = check_finite(fe, "fe")

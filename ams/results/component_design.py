@@ -1,6 +1,7 @@
 """Results of the component-design chapter (paper Sec. 4.1-4.2, Table 4, Figures 10, 12):
 the FE design of one rotor-stator unit with NOMAD, the optimiser comparison, the sunk-magnet
-harmonic, two FE units in series, the rotor inertia and a two-harmonic target.
+harmonic, two FE units in series, the rotor inertia, a two-harmonic target and the 3D
+end-effect cross-check of the optimised unit's magnets (magpylib).
 
 Searches are cached through :func:`ams.cache.get_or_compute` (``data/results/design_*``);
 their timings are those of the machine that made the cache. Torques: N m (2D ones N m/m),
@@ -21,6 +22,7 @@ from ..fem import design_cost as dc
 from ..fem import design_search as dsr
 from ..fem import design_space as dsp
 from ..fem import fields
+from ..fem import magnets3d as m3d
 from ..fem.materials import MATERIALS
 from ..fem.mesh import build_mesh, global_xy, triangles
 from ..fem.solver import prepare, solve
@@ -28,11 +30,13 @@ from ..fem.torque import torque_curve
 from ..params import default_setup
 
 CODE = dsr.CODE + (dsr, fourier, springs, targets, sys.modules[__name__])
+CODE_3D = CODE + (m3d,)
+END_ANGLES = (np.pi / 8, np.pi / 4)  # rotor angles (rad) of the 3D cross-check
 AMPLITUDE = 10.0  # N m, one unit (Sec. 4.1)
 MAIN_EVALS, MAIN_SECONDS = 100, 900.0  # the NOMAD run from the smart start (a time cap
 #: for safety only: the budget is in evaluations, so the result does not depend on the load)
 CMP_EVALS, CMP_SECONDS = 15, 600.0  # each run of the optimiser comparison
-SINK_MM = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0)  # sinking depths (mm) of the Sec. 4.2 sweep,
+SINK_MM = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)  # sinking depths (mm), Sec. 4.2 sweep:
 #: those below the thinnest magnet, and the thinnest magnet
 PROTOTYPE_RATIO = 1.8 / 8.8  # Eq. 13: 4th over 2nd order of the prototype
 
@@ -79,7 +83,8 @@ class DesignRun:
     (match % per distinct candidate), ``n_evals`` distinct candidates (``n_failed`` of
     them infeasible or failed), ``eval_seconds`` their summed solver time, ``seconds`` the
     wall time of the session that finished the run (less than the run's if it resumed
-    from the evaluation log: ``n_resumed`` candidates came from it), ``stop``."""
+    from the evaluation log: ``n_resumed`` candidates came from it), ``stop``; the best
+    design's magnet ``volume`` and the scaling law's ``budget`` (m^3, Eq. 6)."""
 
     optimiser: str
     start: str
@@ -97,6 +102,8 @@ class DesignRun:
     n_resumed: int
     start_match: float
     stop: str
+    volume: float
+    budget: float
 
 
 def _run(name: str, wanted: np.ndarray, start: str, evals: int, seconds: float,
@@ -111,7 +118,7 @@ def _run(name: str, wanted: np.ndarray, start: str, evals: int, seconds: float,
     return DesignRun(r.optimiser, start, np.asarray(b.x), b.match, b.length, dc.angles(),
                      np.asarray(b.torque), wanted, 100 * np.maximum(0, 1 - r.history),
                      r.n_distinct, r.n_failed, r.eval_seconds, r.seconds, r.n_cached,
-                     start_ev.match, r.stop)
+                     start_ev.match, r.stop, b.volume, dc.magnet_budget(wanted))
 
 
 def _cached_run(key: str, wanted, optimiser, start, evals, seconds, recompute) -> DesignRun:
@@ -159,7 +166,7 @@ class Sunk:
     4th to the 2nd order (%), the depth where it equals the prototype's 1.8/8.8 and the
     ratio recomputed at that depth; two units in series (N m, axial length of the design)
     at phi = (0, 0) and (0, pi/2) from the FE, beside Eq. 13; the design mesh's pointwise
-    error (% of amplitude) against a twice finer mesh."""
+    error (% of amplitude) against a three times finer mesh."""
 
     depths: np.ndarray
     torque: np.ndarray
@@ -197,7 +204,7 @@ def _sunk() -> Sunk:
     a = harmonic_amplitudes(at)
     k = len(at) // 4  # pi/2 in samples
     series = [run.length * (at + np.roll(at, -s)) for s in (0, k)]
-    fine = _curve(geometry_of(run), dc.DESIGN_MESH.refined(2))
+    fine = _curve(geometry_of(run), dc.DESIGN_MESH.refined(3))
     err = 100 * np.max(np.abs(run.torque - fine)) / np.max(np.abs(fine))
     th = dc.angles()
     return Sunk(depths, curves, ratio, d, float(100 * a[4] / a[2]), series[0], series[1],
@@ -222,12 +229,37 @@ def rotor_inertia(run: DesignRun | None = None) -> dict[str, float]:
     j_iron = iron_density() * np.pi / 2 * (r.iron_r_out**4 - r.iron_r_in**4)
     setup = default_setup()
     return {"fe_design": float(run.length * (j_mag + j_iron)),
+            "magnets": float(run.length * j_mag), "iron": float(run.length * j_iron),
             "eq6_unit": float(springs.rotor_inertia(AMPLITUDE, 2)),
             "table1": float(setup.spring.prototype_rotor_inertia),
             "magnet_volume": float(run.length * dsp.magnet_area(g)),
             "eq6_magnet_volume": float(springs.magnet_energy(AMPLITUDE, 2)
                                        / (setup.magnet.utilisation
                                           * setup.magnet.energy_density))}
+
+
+def end_effect(recompute: bool = False) -> m3d.EndEffect:
+    """The optimised unit's magnets without iron in 3D (magpylib) at the design's axial
+    length, against the 2D ironless torque times that length, at :data:`END_ANGLES` (rad),
+    with the long-spring check (cached)."""
+    run = design()
+    return cache.get_or_compute(
+        "design_end_effect", lambda: m3d.end_effect(geometry_of(run), run.length,
+                                                    np.asarray(END_ANGLES)),
+        {"x": run.x, "length": run.length, "angles": END_ANGLES}, m3d.EndEffect,
+        code=CODE_3D, recompute=recompute)
+
+
+FEMM_SCRIPT = cache.RESULTS.parent / "femm" / "optimised_unit.lua"  # written by reproduce
+
+
+def femm_export(run: DesignRun | None = None) -> str:
+    """The optimised unit as a FEMM 4.2 Lua script (:mod:`ams.fem.femm_lua`): its axial
+    length (m) as FEMM's depth, the 36 rotor angles (rad) of the design, 0.5 mm mesh."""
+    from ..fem.femm_lua import femm_script
+
+    run = run if run is not None else design()
+    return femm_script(geometry_of(run), run.length, run.angles)
 
 
 def field_picture(run: DesignRun | None = None, angle: float = np.pi / 4) -> dict:
@@ -262,12 +294,16 @@ def scorecard_values(recompute: bool = False) -> dict[str, float]:
     """Our values of the ``design.*`` rows."""
     run = design(recompute)
     s = sunk(recompute)
+    e = end_effect(recompute)
     return {"design.torque_match": run.match,
             "design.fourth_order_ratio": s.ratio_at_depth,
             "design.min_setting_peak_fe": float(np.max(np.abs(s.series_min))),
             "design.rotor_inertia": rotor_inertia(run)["fe_design"],
             "design.seconds": run.seconds,
-            "design.mesh_error": s.mesh_error}
+            "design.mesh_error": s.mesh_error,
+            "design.magnet_volume_ratio": run.volume / run.budget,
+            "design.end_effect_factor": e.factor,
+            "design.end_effect_long_limit": float(e.t3d_long[0] / e.t2d[0])}
 
 
 def reproduce() -> None:
@@ -276,14 +312,20 @@ def reproduce() -> None:
     sunk(recompute=True)
     comparison(recompute=True)
     two_harmonic(recompute=True)
+    end_effect(recompute=True)
+    FEMM_SCRIPT.parent.mkdir(parents=True, exist_ok=True)
+    FEMM_SCRIPT.write_text(femm_export())
 
 
 __all__ = [
+    "FEMM_SCRIPT",
     "DesignRun",
     "Sunk",
     "comparison",
     "comparison_rows",
     "design",
+    "end_effect",
+    "femm_export",
     "field_picture",
     "fourbar_target",
     "reproduce",
