@@ -70,7 +70,7 @@ def spread_phases(count: int, order: int) -> np.ndarray:
     """``count`` phases (rad) spread evenly over one whole period ``2 pi / order`` of
     a unit of that order (with A >= 0 the phase repeats only every period), centred
     on 0: ``-pi/n + (i + 1/2) 2 pi / (n count)``."""
-    check_integer("count", count, 1, 10**6)
+    count = check_integer("count", count, 1, 10**6)
     springs.check_order(order)
     period = 2 * np.pi / order
     return -period / 2 + (np.arange(count) + 0.5) * period / count

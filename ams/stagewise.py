@@ -78,7 +78,7 @@ def structure_key(stage: ca.Function, n_par: int) -> str:
     by it without generating their C source first (which takes most of a build). The
     horizon is not part of it: one library serves every N."""
     check_instance("stage", stage, ca.Function)
-    check_integer("n_par", n_par, 0, 10**6)
+    n_par = check_integer("n_par", n_par, 0, 10**6)
     h = hashlib.sha256()
     for part in (stage.serialize(), ca.__version__, inspect.getsource(sys.modules[__name__]),
                  f"{n_par}"):

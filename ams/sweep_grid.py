@@ -56,7 +56,7 @@ def split_chains(configs: Sequence[OcpConfig], count: int) -> list[list[int]]:
     the next (:func:`compatible`), and each such run of points into ``count``
     contiguous, nearly equal chains (so that ``count`` tasks share each kind's work)."""
     check_sequence("configs", configs, OcpConfig)
-    check_integer("count", count, low=1, high=10**6)
+    count = check_integer("count", count, low=1, high=10**6)
     runs: list[list[int]] = []
     for i in range(len(configs)):
         if runs and compatible(configs[runs[-1][-1]], configs[i]):
@@ -78,7 +78,7 @@ def chain_tasks(configs: Sequence[OcpConfig], solved: Sequence[bool],
     check_sequence("configs", configs, OcpConfig)
     for name, flags in (("solved", solved), ("missing", missing)):
         check_sequence(name, flags, (bool, np.bool_), min_size=len(configs))
-    check_integer("count", count, low=1, high=10**6)
+    count = check_integer("count", count, low=1, high=10**6)
     tasks = []
     for chain in split_chains(configs, count):
         first = next((k for k, i in enumerate(chain) if missing[i]), None)

@@ -29,9 +29,11 @@ from ams.fem import (  # noqa: E402
     design_space,
     drawing,
     exact,
+    factor,
     femm_lua,
     fields,
     geometry,
+    magnets3d,
     materials,
     mesh,
     solver,
@@ -39,7 +41,7 @@ from ams.fem import (  # noqa: E402
 )
 
 MODULES = (assemble, crosscheck, design_cost, design_search, design_space, drawing, exact,
-           femm_lua, fields, geometry, materials, mesh, solver, torque)
+           factor, femm_lua, fields, geometry, magnets3d, materials, mesh, solver, torque)
 #: Public callables without an entry, and why.
 EXEMPT = {
     "fem.assemble.Pattern": "a record built by pattern()",
@@ -48,6 +50,9 @@ EXEMPT = {
     "fem.design_search.SearchResult": "a result record built by run_nomad()/run_scipy()",
     "fem.design_space.InfeasibleDesign": "an exception class",
     "fem.exact.Annuli": "a record built by annuli()",
+    "fem.factor.Factor": "a record built by factorise()",
+    "fem.factor.FactorCache": "a record built by new_cache()",
+    "fem.magnets3d.EndEffect": "a result record built by end_effect()",
     "fem.exact.ExactSpring": "a result record built by exact_solution()",
     "fem.exact.HarmonicSolution": "a result record built by solve_harmonics()",
     "fem.fields.ElementField": "a result record built by element_field()",
@@ -177,7 +182,27 @@ TABLE: list[Entry] = [
                                  "mag": np.array([0]), "alpha": 0.0}, ("geom", "x", "alpha")),
     Entry(crosscheck.rel_diff, {"a": 1.0, "b": 1.1}),
     Entry(crosscheck.skfem_problem, lambda: {"mesh": model().mesh, "k": 0}, seconds=20.0),
+    # the per-mesh factorisation
+    Entry(factor.new_cache, {}),
+    Entry(factor.factorise, lambda: {
+        "cache": factor.new_cache(), "mesh": model().mesh, "dof": model().dof,
+        "n_dof": model().n_dof, "k": 0, "ke": model().ke_linear},
+        ("cache", "mesh", "dof", "n_dof", "k", "ke")),
+    # the 3D (magpylib) end-effect check, on a coarse subdivision
+    Entry(magnets3d.segments, {"magnet": MAGNET, "length": 0.02, "n_sub": 2}),
+    Entry(magnets3d.torque_3d, {"geometry": AIRLIKE, "angles": TH12[:2], "length": 0.02,
+                                "n_sub": 2, "n_q": 2, "n_z": 2}, seconds=60.0),
+    Entry(magnets3d.ironless_2d, {"geometry": AIRLIKE, "angles": TH12[:2], "r_far": 1.0,
+                                  "n_harmonics": 60}, seconds=30.0),
+    Entry(magnets3d.fit_factor, {"t3d": np.array([1.0, 2.0]), "t2d_scaled": np.array([1.1, 2.1])}),
+    # two 3D torque curves per call: its numbers are fuzzed where a bad value is refused
+    # before any field is computed (types, signs, shapes), the rest in torque_3d above
+    Entry(magnets3d.end_effect, {"geometry": AIRLIKE, "length": 0.02, "angles": TH12[:1],
+                                 "long_factor": 100.0, "n_sub": 1},
+          ("geometry", "angles"), seconds=120.0),
     # component design
+    Entry(design_cost.magnet_budget, {"wanted": WANTED}),
+    Entry(design_cost.design_cost, {"mis": 0.05, "volume": 2e-5, "budget": 1.25e-5}),
     Entry(design_space.Envelope, _fields(design_space.Envelope())),
     Entry(design_space.DesignSpace, lambda: {k: v for k, v in _fields(space()).items()},
           ("n_magnets", "base", "envelope", "coverage", "thickness", "shift", "min_gap")),

@@ -59,7 +59,7 @@ def alternate(config: OcpConfig, start: OcpResult | None = None, max_iter: int =
     check_instance("config", config, OcpConfig)
     if start is not None:
         check_instance("start", start, OcpResult)
-    check_integer("max_iter", max_iter, low=1, high=10**4)
+    max_iter = check_integer("max_iter", max_iter, low=1, high=10**4)
     check_number("tol (N m, rad)", tol)
     if config.spring.name != "sine" or config.design is not None:
         raise ValueError("the alternation sizes a free sine spring: config.spring.name must "

@@ -202,7 +202,7 @@ def design_coefficients(design: np.ndarray, sset: SpringSet) -> np.ndarray:
 def unit_phases_grid(points: int = 181) -> tuple[np.ndarray, np.ndarray]:
     """A grid over the torus of unit phases (phi1, phi2) of the prototype, one period
     of a unit (2 pi / Npp) each, (points^2,) arrays in rad."""
-    check_integer("points", points, low=1, high=10**4)
+    points = check_integer("points", points, low=1, high=10**4)
     g = np.linspace(0, 2 * np.pi / springs.PROTOTYPE_NPP, points, endpoint=False)
     p1, p2 = np.meshgrid(g, g, indexing="ij")
     return p1.ravel(), p2.ravel()

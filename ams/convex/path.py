@@ -255,7 +255,7 @@ def tighten(config: po.PeriodicConfig, sset: SpringSet, feasible_cost: float,
     check_instance("sset", sset, SpringSet)
     check_number("feasible_cost (N m)", feasible_cost)
     check_number("margin (fraction)", margin)
-    check_integer("rounds", rounds, low=1, high=100)
+    rounds = check_integer("rounds", rounds, low=1, high=100)
     if not (np.isfinite(feasible_cost) and feasible_cost > 0):
         raise ValueError(f"feasible_cost must be positive and finite, got {feasible_cost!r}")
     if not margin > 0:

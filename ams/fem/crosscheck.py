@@ -116,7 +116,7 @@ def skfem_problem(mesh: PolarMesh, k: int) -> tuple[sp.csr_matrix, np.ndarray, n
     """scikit-fem's stiffness (A/Wb), load (A) and Dirichlet nodes for ``mesh`` with the
     rotor turned by ``k`` cells, in ``mesh``'s node order."""
     check_instance("mesh", mesh, PolarMesh)
-    check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
+    k = check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     geom = mesh.geometry
     alpha = k * mesh.cell_angle
     m = MeshTri(np.ascontiguousarray(global_xy(mesh, k).T),

@@ -56,7 +56,7 @@ N_FEM = 36
 
 def angles(n: int = N_FEM) -> np.ndarray:
     """``n`` rotor angles (rad) over one revolution, ``2 pi k / n``."""
-    check_integer("n", n, low=2, high=10**5)
+    n = check_integer("n", n, low=2, high=10**5)
     return np.arange(n) * (2 * np.pi / n)
 
 
@@ -64,7 +64,7 @@ def potential(torque: np.ndarray, n_fine: int = 1440) -> np.ndarray:
     """``U = -int T d theta`` (J or J/m) on ``n_fine`` angles of one revolution, from the
     trigonometric interpolant of ``torque`` sampled at :func:`angles` (its mean dropped)."""
     torque = check_vector("torque (N m)", torque, min_size=2)
-    check_integer("n_fine", n_fine, low=2, high=10**7)
+    n_fine = check_integer("n_fine", n_fine, low=2, high=10**7)
     t = np.asarray(torque, dtype=float)
     c = np.fft.rfft(t) / t.size
     k = np.arange(c.size)
@@ -111,20 +111,24 @@ def torque_match(wanted: np.ndarray, torque_2d: np.ndarray) -> float:
 def magnet_budget(wanted: np.ndarray) -> float:
     """The magnet volume ``V_b`` (m^3) the Eq. 6 scaling law gives the wanted torque (N m):
     ``E / 2 / (eta E_rho)`` with ``E`` its energy content (module docstring)."""
+    wanted = check_vector("wanted (N m)", wanted, min_size=2)
     m = default_setup().magnet
     return 0.5 * energy_content(wanted) / (m.utilisation * m.energy_density)
 
 
 def design_cost(mis: float, volume: float, budget: float) -> float:
     """``mismatch + max(0, V / V_b - 1)`` (module docstring); volumes in m^3."""
+    check_number("mis (-)", mis, allow_zero=True)
+    check_number("volume (m^3)", volume, allow_zero=True)
+    check_number("budget (m^3)", budget)
     return float(mis + max(0.0, volume / budget - 1.0))
 
 
 def wanted_sine(amplitude: float = 10.0, order: int = 2, n: int = N_FEM) -> np.ndarray:
     """The paper's wanted profile: ``A sin(n theta)`` (N m) at :func:`angles` (Sec. 4.1)."""
     check_number("amplitude (N m)", amplitude)
-    check_integer("order", order, low=1, high=1000)
-    check_integer("n", n, low=2, high=10**5)
+    order = check_integer("order", order, low=1, high=1000)
+    n = check_integer("n", n, low=2, high=10**5)
     return np.asarray(springs.sine_unit_torque(angles(n), amplitude, order))
 
 

@@ -107,7 +107,7 @@ class Evaluator:
         wanted = check_vector("wanted (N m)", wanted, min_size=2)
         check_instance("spec", spec, MeshSpec)
         check_number("tol (-)", tol)
-        check_integer("n_jobs", n_jobs, low=1, high=1024)
+        n_jobs = check_integer("n_jobs", n_jobs, low=1, high=1024)
         check_bool("log", log)
         check_bool("fresh", fresh)
         self.space, self.wanted, self.spec, self.tol = space, np.asarray(wanted), spec, tol
@@ -213,10 +213,10 @@ def run_nomad(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
     check_instance("space", space, DesignSpace)
     x0 = check_vector("x0", x0, size=space.size)
     check_design(space, x0)  # NOMAD crashes (segfault) on a start outside the bounds
-    check_integer("max_evals", max_evals, low=1, high=10**7)
+    max_evals = check_integer("max_evals", max_evals, low=1, high=10**7)
     check_number("max_seconds (s)", max_seconds, at_most=1e6)
-    check_integer("seed", seed, low=0, high=2**31)
-    check_integer("n_jobs", n_jobs, low=1, high=1024)
+    seed = check_integer("seed", seed, low=0, high=2**31)
+    n_jobs = check_integer("n_jobs", n_jobs, low=1, high=1024)
     import PyNomad
 
     lo, hi = space.bounds()
@@ -261,7 +261,7 @@ def run_scipy(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
     check_instance("space", space, DesignSpace)
     x0 = check_vector("x0", x0, size=space.size)
     check_design(space, x0)
-    check_integer("max_evals", max_evals, low=1, high=10**7)
+    max_evals = check_integer("max_evals", max_evals, low=1, high=10**7)
     check_number("max_seconds (s)", max_seconds, at_most=1e6)
     x0 = np.asarray(x0, dtype=float)
     lo, hi = space.bounds()

@@ -63,7 +63,7 @@ def draw_field(ax: plt.Axes, picture: dict, n_lines: int = 24) -> object:
     missing = {"xy", "tri", "b", "a", "geometry"} - picture.keys()
     if missing:
         raise ValueError(f"picture lacks the keys {sorted(missing)}")
-    check_integer("n_lines", n_lines, low=1, high=1000)
+    n_lines = check_integer("n_lines", n_lines, low=1, high=1000)
     xy = 1e3 * np.asarray(picture["xy"])
     tri = Triangulation(xy[:, 0], xy[:, 1], picture["tri"])
     pc = ax.tripcolor(tri, facecolors=picture["b"], cmap="magma", vmin=0.0,

@@ -233,7 +233,7 @@ def exact_solution(geometry: SpringGeometry, n_harmonics: int = 600) -> ExactSpr
     The ``k = 0`` (rotationally symmetric) part carries no torque and is omitted.
     """
     check_instance("geometry", geometry, SpringGeometry)
-    check_integer("n_harmonics", n_harmonics, low=1, high=10**5)
+    n_harmonics = check_integer("n_harmonics", n_harmonics, low=1, high=10**5)
     ann = annuli(geometry)
     k = np.arange(1, n_harmonics + 1)
     m = ann.mu_r.size

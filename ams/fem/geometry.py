@@ -242,7 +242,7 @@ def pole_magnets(
     magnetised outward for even ``i``, inward for odd ``i`` (radially or, with
     ``pattern="parallel"``, along its centre line).
     """
-    check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
+    n_pole_pairs = check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
     check_number("pole_arc (fraction of the pole pitch)", pole_arc, at_most=1.0)
     check_number("r_in (m)", r_in, allow_zero=True)
     check_number("r_out (m)", r_out)
@@ -277,8 +277,8 @@ def halbach_magnets(
     ``(1 - p) t_i`` (``outward``: the strong field is outside the ring, as a spring's rotor
     needs) or ``(1 + p) t_i`` (inside), ``p = n_pole_pairs``; the segments fill the ring.
     """
-    check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
-    check_integer("segments_per_pole", segments_per_pole, low=1, high=1000)
+    n_pole_pairs = check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
+    segments_per_pole = check_integer("segments_per_pole", segments_per_pole, low=1, high=1000)
     check_number("r_in (m)", r_in, allow_zero=True)
     check_number("r_out (m)", r_out)
     check_bool("outward", outward)
@@ -314,7 +314,7 @@ def reference_spring(
     """
     if iron is not None:
         check_instance("iron", iron, (LinearMaterial, BHCurve))
-    check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
+    n_pole_pairs = check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
     check_number("pole_arc (fraction of the pole pitch)", pole_arc, at_most=1.0)
     if magnet is not None:
         check_instance("magnet", magnet, MagnetMaterial)

@@ -28,6 +28,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..checks import check_instance, check_integer, check_number, check_vector
 from .exact import exact_solution, exact_torque
 from .geometry import Magnet, Part, SpringGeometry
 from .materials import MU0
@@ -38,6 +39,9 @@ __all__ = ["EndEffect", "end_effect", "ironless_2d", "segments", "torque_3d"]
 def segments(magnet: Magnet, length: float, n_sub: int = 8) -> list:
     """magpylib ``CylinderSegment`` pieces of ``magnet`` (height ``length``, m): its arc cut
     into ``n_sub`` pieces, each polarised (T) along the magnetisation at its centre angle."""
+    check_instance("magnet", magnet, Magnet)
+    check_number("length (m)", length, at_most=10.0)
+    n_sub = check_integer("n_sub", n_sub, low=1, high=1000)
     import magpylib as magpy
 
     if not (np.isfinite(length) and length > 0):
@@ -101,6 +105,11 @@ def torque_3d(geometry: SpringGeometry, angles: np.ndarray, length: float, n_sub
     ``T_z = sum sigma dA (r x B)_z`` with ``sigma = J.n / mu0`` (the charge picture of a
     rigid magnet; it contains the ``m x B`` couple). Quadrature: ``n_q`` Gauss points per
     piece and face direction, ``4 n_z`` along the height (denser near the end faces)."""
+    check_instance("geometry", geometry, SpringGeometry)
+    angles = check_vector("angles (rad)", angles)
+    check_number("length (m)", length, at_most=10.0)
+    for name, value in (("n_sub", n_sub), ("n_q", n_q), ("n_z", n_z)):
+        check_integer(name, value, low=1, high=100)
     import magpylib as magpy
 
     sta = [s for m in geometry.stator.magnets for s in segments(m, length, n_sub)]
@@ -125,6 +134,13 @@ def ironless_2d(geometry: SpringGeometry, angles: np.ndarray, r_far: float = 1.0
     """2D torque (N m/m) of the geometry's magnets alone (no iron, ``mu_r = 1``) at rotor
     ``angles`` (rad): the exact solution with the boundary circles at ``r_far`` (m) and
     at ``1/r_far`` of the rotor's magnet radius, far from the magnets (free space)."""
+    check_instance("geometry", geometry, SpringGeometry)
+    angles = check_vector("angles (rad)", angles)
+    check_number("r_far (m)", r_far, at_most=1e3)
+    if r_far <= geometry.stator.r_out:
+        raise ValueError(f"r_far must lie outside the spring ({geometry.stator.r_out} m), got "
+                         f"{r_far!r}")
+    n_harmonics = check_integer("n_harmonics", n_harmonics, low=1, high=10**5)
     rot, sta = geometry.rotor, geometry.stator
     r_min = min(m.r_in for m in rot.magnets)
     bare = SpringGeometry(Part(r_min / 10.0, rot.r_out, _vacuum_magnets(rot)),
@@ -150,6 +166,10 @@ class EndEffect:
 
 def fit_factor(t3d: np.ndarray, t2d_scaled: np.ndarray) -> float:
     """Least-squares factor ``f`` (-) with ``t3d ~ f * t2d_scaled`` (both N m)."""
+    t3d = check_vector("t3d (N m)", t3d)
+    t2d_scaled = check_vector("t2d_scaled (N m)", t2d_scaled, size=t3d.size)
+    if not np.any(t2d_scaled):
+        raise ValueError("t2d_scaled must not be all zero (it scales the fit)")
     return float(np.dot(t3d, t2d_scaled) / np.dot(t2d_scaled, t2d_scaled))
 
 
@@ -157,6 +177,11 @@ def end_effect(geometry: SpringGeometry, length: float, angles: np.ndarray,
                long_factor: float = 100.0, n_sub: int = 8) -> EndEffect:
     """The end-effect factor of ``geometry`` at axial ``length`` (m), over rotor ``angles``
     (rad), with the long-spring check at ``long_factor * length`` (first angle only)."""
+    check_instance("geometry", geometry, SpringGeometry)
+    check_number("length (m)", length, at_most=10.0)
+    angles = check_vector("angles (rad)", angles)
+    check_number("long_factor (-)", long_factor, at_most=1e4)
+    n_sub = check_integer("n_sub", n_sub, low=1, high=1000)
     angles = np.asarray(angles, dtype=float)
     t2d = ironless_2d(geometry, angles)
     t3d = torque_3d(geometry, angles, length, n_sub)

@@ -140,7 +140,7 @@ def rotation_steps(mesh: PolarMesh, angle: float) -> int:
 def triangles(mesh: PolarMesh, k: int) -> np.ndarray:
     """Triangle node ids with the rotor turned by ``k`` cells: the band's rotor nodes shift."""
     check_instance("mesh", mesh, PolarMesh)
-    check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
+    k = check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     tri = mesh.tri.copy()
     n = mesh.n_theta
     band = mesh.side == BAND
@@ -155,7 +155,7 @@ def triangles(mesh: PolarMesh, k: int) -> np.ndarray:
 def global_xy(mesh: PolarMesh, k: int) -> np.ndarray:
     """Node coordinates (m) in the global frame with the rotor turned by ``k`` cells."""
     check_instance("mesh", mesh, PolarMesh)
-    check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
+    k = check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     xy = mesh.xy.copy()
     nr = mesh.n_rotor_rings * mesh.n_theta
     a = k * mesh.cell_angle

@@ -245,7 +245,7 @@ def solve(
     if a0 is not None:
         a0 = check_finite(a0, "a0 (Wb/m)")
     check_number("tol (-)", tol)
-    check_integer("max_iter", max_iter, low=1, high=10**4)
+    max_iter = check_integer("max_iter", max_iter, low=1, high=10**4)
     mesh = model.mesh
     k = rotation_steps(mesh, angle)
     band_mat, _ = _band_matrix(model, k)

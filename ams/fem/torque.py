@@ -81,7 +81,7 @@ def maxwell(model: Model, sol: Solution, radius: float, n_points: int | None = N
     check_instance("sol", sol, Solution)
     check_number("radius (m)", radius)
     if n_points is not None:
-        check_integer("n_points", n_points, low=3, high=10**6)
+        n_points = check_integer("n_points", n_points, low=3, high=10**6)
     mesh = model.mesh
     gap = mesh.gap_layers()
     ell = int(np.searchsorted(mesh.radii, radius)) - 1

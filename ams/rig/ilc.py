@@ -110,10 +110,10 @@ def lifted_model(theta: np.ndarray, omega: np.ndarray, torque: np.ndarray,
         raise ValueError(f"torque must have the {theta.size} samples of theta, got {torque.size}")
     design = tuple(check_vector("design (rad)", design, size=2))
     check_instance("settings", settings, RigSettings)
-    check_integer("block (samples)", block, low=1, high=theta.size)
+    block = check_integer("block (samples)", block, low=1, high=theta.size)
     if mismatches is not None:
         check_instance("mismatches", mismatches, Mismatches)
-    check_integer("substeps", substeps, low=1, high=1024)
+    substeps = check_integer("substeps", substeps, low=1, high=1024)
     s = setup if setup is not None else default_setup()
     m = mismatches if mismatches is not None else Mismatches()
     n = torque.size
@@ -166,7 +166,7 @@ def spectral_norm(matvec: Callable[[np.ndarray], np.ndarray],
     if not (callable(matvec) and callable(rmatvec)):
         raise ArgumentTypeError(f"matvec and rmatvec must be callables, got {matvec!r}, "
                                 f"{rmatvec!r}")
-    check_integer("size", size, low=1, high=10**7)
+    size = check_integer("size", size, low=1, high=10**7)
     op = LinearOperator((size, size), matvec=matvec, rmatvec=rmatvec, dtype=float)
     return float(svds(op, k=1, return_singular_vectors=False, tol=1e-6,
                       random_state=0)[0])

@@ -49,7 +49,7 @@ def experiment_ocp_config(rpm: float, design: tuple[float, float] | None = None,
     check_number("rpm (RPM)", rpm)
     if design is not None:
         design = tuple(check_vector("design (rad)", design, size=2))
-    check_integer("starts", starts, low=1, high=1000)
+    starts = check_integer("starts", starts, low=1, high=1000)
     d = None if design is None else (float(design[0]), float(design[1]))
     return OcpConfig(rpm=rpm, theta_init=EXPERIMENT_THETA_INIT, spring=PrototypeSpring(),
                      design=d, revolutions=EXPERIMENT_REVOLUTIONS, sample_time=OCP_SAMPLE_TIME,
@@ -63,7 +63,7 @@ def speed_bounds_on_grid(config: OcpConfig, factor: int) -> tuple[np.ndarray, np
     controller grid of the same horizon: lower and upper bound (rad/s) at the
     ``factor N + 1`` instants."""
     check_instance("config", config, OcpConfig)
-    check_integer("factor", factor, low=1, high=10**4)
+    factor = check_integer("factor", factor, low=1, high=10**4)
     fine = OcpConfig(rpm=config.rpm, theta_init=config.theta_init, spring=config.spring,
                      design=config.design, revolutions=config.revolutions,
                      sample_time=config.sample_time / factor, intervals=config.n * factor,
