@@ -23,8 +23,10 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Callable
+from concurrent.futures import Future
 from dataclasses import dataclass
 from functools import cache
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -44,6 +46,7 @@ from .problem import OcpConfig, OcpSolveError
 
 __all__ = [
     "IPOPT_OPTIONS",
+    "UPGRADE_AFTER",
     "Layout",
     "OcpSolver",
     "build_solver",
@@ -54,8 +57,17 @@ __all__ = [
     "variable_bounds",
 ]
 
+#: Solve time (s) with the mapped per-stage functions after which a solver compiles
+#: its per-horizon library in the background (about what the compile costs).
+UPGRADE_AFTER = 2.0
+
+#: IPOPT's settings. The multipliers of the parameters are not computed (no
+#: ``nlp_grad``): the per-horizon library has no derivatives of f and g, and no
+#: result uses them.
 IPOPT_OPTIONS = {
     "ipopt.print_level": 0,
+    "calc_lam_p": False,
+    "no_nlp_grad": True,
     "ipopt.sb": "yes",
     "ipopt.mu_strategy": "adaptive",
     "ipopt.tol": 1e-8,
@@ -191,6 +203,28 @@ class OcpSolver:
     layout: Layout
     build_time: float
     basis: str = "time"
+    compiled: str = "none"
+    library: str = ""
+    upgrade: Callable[[], Future] | None = None
+    mapped_time: float = 0.0
+    pending: Future | None = None
+
+    def _refresh(self) -> None:
+        """Switch to the per-horizon C library (:mod:`ams.stagewise`) once it is on
+        disk or compiled by :attr:`pending`; start compiling it in the background once
+        the solves with the mapped per-stage functions have taken
+        :data:`UPGRADE_AFTER` s. The two give the same numbers."""
+        if self.compiled != "stage" or self.upgrade is None:
+            return
+        nlp = None
+        if self.pending is not None and self.pending.done():
+            nlp, self.pending = self.pending.result(), None
+        if nlp is None and self.pending is None and Path(self.library).exists():
+            nlp = self.upgrade(wait=True)
+        if nlp is not None:
+            self.solver, self.compiled = _nlpsol(nlp), nlp.compiled
+        elif self.pending is None and self.mapped_time >= UPGRADE_AFTER:
+            self.pending = self.upgrade(wait=False)
 
     def solve(self, config: OcpConfig, guess: np.ndarray) -> tuple[np.ndarray, dict]:
         """Solve for the bounds of ``config`` from initial guess w0; return (w, stats).
@@ -209,10 +243,13 @@ class OcpSolver:
         lbw, ubw = variable_bounds(config, self.layout)
         lbg, ubg = constraint_bounds(config)
         w0 = np.clip(guess, lbw, ubw)
+        self._refresh()
         t0 = time.perf_counter()
         sol = self.solver(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg,
                           p=nlp_parameters(config))
         wall = time.perf_counter() - t0
+        if self.compiled == "stage":
+            self.mapped_time += wall
         stats = dict(self.solver.stats())
         stats["wall"] = wall
         if not stats.get("success", False):
@@ -230,25 +267,39 @@ class OcpSolver:
 
 @cache
 def build_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
-                 setup: Setup | None = None, compile: bool = True, basis: str = "time"
+                 setup: Setup | None = None, compile: bool | str = True, basis: str = "time"
                  ) -> OcpSolver:
     """Build (once per structure, then cached in this process) the IPOPT solver of
     the OCP (Eq. 7-8) with N = n intervals of ``sample_time`` s and speed bounds in
     ``basis`` ("time": variable bounds; "angle": constraint rows, Eq. 8b).
-    ``drivetrain.theta_init`` is ignored: theta_init is an NLP parameter."""
+    ``drivetrain.theta_init`` is ignored: theta_init is an NLP parameter. ``compile``:
+    see :func:`ams.stagewise.build`; True (the default) uses the horizon's compiled
+    library if it is on disk, else the per-stage one, and compiles the horizon's in
+    the background once the solves have taken :data:`UPGRADE_AFTER` s."""
     s = setup_or_default(setup)
     t0 = time.perf_counter()
     dconf = dataclasses.replace(drivetrain, theta_init=0.0)
     layout = Layout(n, dconf.spring.n_design)
     data = np.zeros((1, n))
     stage = stage_function(dconf, s, sample_time, basis)
-    nlp = stagewise.build(stage, layout.stage_index(), layout.n_w, data,
-                          n_par=stage.size1_in(2), compile=compile,
-                          objective=objective(layout, sample_time))
+    args = (stage, layout.stage_index(), layout.n_w, data, stage.size1_in(2))
+    cost = objective(layout, sample_time)
+    nlp = stagewise.build(*args, compile=compile, objective=cost)
+
+    def upgrade(wait: bool) -> stagewise.StagewiseNlp | Future:
+        if wait:
+            return stagewise.build(*args, compile=True, objective=cost)
+        return stagewise.compile_horizon_later(*args, objective=cost)
+
+    return OcpSolver(n=n, sample_time=sample_time, drivetrain=dconf, setup=s,
+                     solver=_nlpsol(nlp), layout=layout, build_time=time.perf_counter() - t0,
+                     basis=basis, compiled=nlp.compiled, library=nlp.library,
+                     upgrade=upgrade if compile is True else None)
+
+
+def _nlpsol(nlp: stagewise.StagewiseNlp) -> ca.Function:
     opts = dict(IPOPT_OPTIONS, grad_f=nlp.grad_f, jac_g=nlp.jac_g, hess_lag=nlp.hess_lag)
-    solver = ca.nlpsol("ams_ocp", "ipopt", nlp.nlp, opts)
-    return OcpSolver(n=n, sample_time=sample_time, drivetrain=dconf, setup=s, solver=solver,
-                     layout=layout, build_time=time.perf_counter() - t0, basis=basis)
+    return ca.nlpsol("ams_ocp", "ipopt", nlp.nlp, opts)
 
 
 def solver_for(config: OcpConfig, setup: Setup | None = None, compile: bool = True
