@@ -31,7 +31,7 @@ from .ocp import OcpConfig, OcpResult
 from .params import Setup
 from .spring_kinds import AdaptiveSpring, NoSpring
 
-__all__ = ["EnvelopeSizing", "adaptive_spring", "knee", "size_amplitude"]
+__all__ = ["EnvelopeSizing", "adaptive_spring", "knee", "neighbour_order", "size_amplitude"]
 
 
 def adaptive_spring(unit_amplitude: float, order: int = 2) -> AdaptiveSpring:
@@ -103,6 +103,22 @@ def _carry_over(point: OcpConfig, kind: AdaptiveSpring, prev: OcpResult | None,
         return None
 
 
+def neighbour_order(points: Sequence[OcpConfig]) -> list[int]:
+    """The order in which the envelope's points are solved: by speed, and at each
+    speed by initial angle, ascending and descending in turn (a snake), so that each
+    point of a warm-start chain follows a neighbour: the same horizon N at the next
+    angle, or the same angle at the next speed. (Warm starts across both, e.g. from
+    600 RPM at one angle to 300 RPM at the next, took hundreds of iterations or
+    failed.)"""
+    speeds = sorted({float(p.rpm) for p in points})
+    order: list[int] = []
+    for k, rpm in enumerate(speeds):
+        at = sorted((i for i, p in enumerate(points) if float(p.rpm) == rpm),
+                    key=lambda i: float(points[i].theta_init))
+        order += at if k % 2 == 0 else at[::-1]
+    return order
+
+
 def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
                    weights: Sequence[float] | None = None, setup: Setup | None = None,
                    jobs: int = 1, root: Path = cache.RESULTS, recompute: bool = False,
@@ -121,20 +137,27 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
     w = w / w.sum()
     order = points[0].spring.main_order if points[0].spring.name == "adaptive" else 2
 
-    def run(kind) -> sweep.Sweep:
-        configs = [dataclasses.replace(p, spring=kind, design=None) for p in points]
-        return sweep.run(configs, setup=setup, jobs=jobs, root=root, recompute=recompute,
-                         progress=progress)
+    walk = neighbour_order(points)
 
-    none = run(NoSpring(order))
+    def run(kind) -> tuple[sweep.Sweep, list[OcpResult | None]]:
+        """The sweep of every point with ``kind`` (solved in :func:`neighbour_order`)
+        and its results in the order of ``points``."""
+        configs = [dataclasses.replace(points[i], spring=kind, design=None) for i in walk]
+        out = sweep.run(configs, setup=setup, jobs=jobs, root=root, recompute=recompute,
+                        progress=progress)
+        results: list[OcpResult | None] = [None] * len(points)
+        for k, i in enumerate(walk):
+            results[i] = out.results[k]
+        return out, results
+
+    none, none_results = run(NoSpring(order))
     solves = none.solved
     rms = np.full((amps.size, len(points)), np.nan)
     previous: list[OcpResult | None] = [None] * len(points)
     for k, a in enumerate(amps):
         kind = adaptive_spring(a, order)
-        out = run(kind)
+        out, kept = run(kind)
         solves += out.solved
-        kept = list(out.results)
         for i, prev in enumerate(previous):
             carried = _carry_over(points[i], kind, prev, setup)
             solves += carried is not None
@@ -142,7 +165,7 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
                 kept[i] = carried
         rms[k] = [r.rms if r is not None else np.nan for r in kept]
         previous = kept
-    rms_none = np.where(none.table.success, none.table.rms, np.nan)
+    rms_none = np.array([np.nan if r is None else r.rms for r in none_results])
     ratio = rms / rms_none[None, :]
     failed = np.sum(~np.isfinite(rms), axis=1)
     return EnvelopeSizing(

@@ -228,9 +228,9 @@ def test_full_size_results_from_cache() -> None:
         _check_resimulation(r, fixed_spring.resimulation(r))
 
 
-@pytest.mark.parametrize(("compile_c", "basis"), [(False, "time"), (True, "time"),
-                                                   (False, "angle"), (True, "angle")])
-def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool, basis: str) -> None:
+@pytest.mark.parametrize("basis", ["time", "angle"])
+@pytest.mark.parametrize("compile_c", [False, "stage", "horizon"])
+def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool | str, basis: str) -> None:
     """The scattered per-stage Jacobian and Hessian, with the directly differentiated
     quadratic cost, equal CasADi's AD of the assembled NLP (which checks the index
     bookkeeping and the summation of entries shared by several stages), with and

@@ -15,17 +15,21 @@ from .problem import OcpConfig, OcpResult, OcpSolveError
 from .solution import make_result
 from .transcription import solver_for
 
-__all__ = ["solve"]
+__all__ = ["WARM_MAX_ITER", "solve"]
+
+#: IPOPT iteration limit of a warm-started solve (a warm start from a solved neighbour
+#: takes 5-90 iterations; one that needs hundreds is slower than the multistart).
+WARM_MAX_ITER = 150
 
 
 def _solve_start(config: OcpConfig, design0: np.ndarray, guess: np.ndarray | None,
-                 setup: Setup | None, compile: bool) -> dict:
+                 setup: Setup | None, compile: bool, max_iter: int | None = None) -> dict:
     """One start: returns a report dict (with w if it succeeded)."""
     solver = solver_for(config, setup, compile)
     w0 = guess if guess is not None else inverse_dynamics_guess(config, design0, setup)
     report = {"design0": [float(x) for x in design0]}
     try:
-        w, stats = solver.solve(config, w0)
+        w, stats = solver.solve(config, w0, max_iter=max_iter)
     except OcpSolveError as exc:
         report.update(status=exc.status, success=False, message=str(exc))
         return report
@@ -77,7 +81,8 @@ def _multistart_shared(config: OcpConfig, designs: list[np.ndarray], setup: Setu
 
 
 def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
-          warm_start: OcpResult | None = None, compile: bool = True) -> OcpResult:
+          warm_start: OcpResult | None = None, compile: bool = True,
+          warm_max_iter: int = WARM_MAX_ITER) -> OcpResult:
     """Solve the co-design OCP of ``config`` (Eq. 7-9; multistart over the spring
     phase when the design is free) and return the best solution.
 
@@ -87,12 +92,16 @@ def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
     ``result.starts`` (initial design, IPOPT status, cost, design, iterations, wall
     time). ``warm_start``: a previous result whose trajectories (interpolated onto this
     horizon if its N differs, see :func:`~ams.ocp.guess.warm_guess`) and design start a
-    single solve instead of the multistart. ``n_jobs`` > 1 runs the
+    single solve instead of the multistart, of at most ``warm_max_iter`` IPOPT
+    iterations (a guess that needs more is a poor one: callers such as the sweep fall
+    back to the multistart, which is then faster). ``n_jobs`` > 1 runs the
     starts in that many processes (this one and ``n_jobs - 1`` workers). Raises
     :class:`~ams.ocp.problem.OcpSolveError` (with the statuses) if no start succeeds.
     """
     if isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs < 1:
         raise ValueError(f"n_jobs must be an integer >= 1, got {n_jobs!r}")
+    if isinstance(warm_max_iter, bool) or not isinstance(warm_max_iter, int) or warm_max_iter < 1:
+        raise ValueError(f"warm_max_iter must be an integer >= 1, got {warm_max_iter!r}")
     check_feasible(config, setup)
     if warm_start is not None:
         if np.asarray(warm_start.design).size != config.structure.n_design:
@@ -101,7 +110,7 @@ def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
                              f"{config.structure.n_design}")
         design0 = np.clip(warm_start.design, *design_bounds(config))
         w0 = warm_guess(config, design0, warm_start.theta, warm_start.omega, warm_start.torque)
-        reports = [_solve_start(config, design0, w0, setup, compile)]
+        reports = [_solve_start(config, design0, w0, setup, compile, warm_max_iter)]
     else:
         designs = start_designs(config)
         if n_jobs > 1 and len(designs) > 1:

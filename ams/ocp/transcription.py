@@ -205,9 +205,11 @@ class OcpSolver:
     basis: str = "time"
     compiled: str = "none"
     library: str = ""
-    upgrade: Callable[[], Future] | None = None
+    upgrade: Callable[[bool], stagewise.StagewiseNlp | Future] | None = None
     mapped_time: float = 0.0
     pending: Future | None = None
+    nlp: stagewise.StagewiseNlp | None = None
+    capped: dict = dataclasses.field(default_factory=dict)
 
     def _refresh(self) -> None:
         """Switch to the per-horizon C library (:mod:`ams.stagewise`) once it is on
@@ -222,12 +224,15 @@ class OcpSolver:
         if nlp is None and self.pending is None and Path(self.library).exists():
             nlp = self.upgrade(wait=True)
         if nlp is not None:
-            self.solver, self.compiled = _nlpsol(nlp), nlp.compiled
+            self.solver, self.compiled, self.nlp, self.capped = _nlpsol(nlp), nlp.compiled, nlp, {}
         elif self.pending is None and self.mapped_time >= UPGRADE_AFTER:
             self.pending = self.upgrade(wait=False)
 
-    def solve(self, config: OcpConfig, guess: np.ndarray) -> tuple[np.ndarray, dict]:
+    def solve(self, config: OcpConfig, guess: np.ndarray, max_iter: int | None = None
+              ) -> tuple[np.ndarray, dict]:
         """Solve for the bounds of ``config`` from initial guess w0; return (w, stats).
+        ``max_iter``: IPOPT's iteration limit for this solve (default that of
+        :data:`IPOPT_OPTIONS`; a solver with another limit is built once and kept).
 
         Raises :class:`~ams.ocp.problem.OcpSolveError` unless IPOPT reports success
         (the last iterate is never returned), and ``ValueError`` if ``config`` has
@@ -245,12 +250,16 @@ class OcpSolver:
         w0 = np.clip(guess, lbw, ubw)
         self._refresh()
         t0 = time.perf_counter()
-        sol = self.solver(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg,
-                          p=nlp_parameters(config))
+        solver = self.solver
+        if max_iter is not None and self.nlp is not None:
+            if max_iter not in self.capped:
+                self.capped[max_iter] = _nlpsol(self.nlp, {"ipopt.max_iter": int(max_iter)})
+            solver = self.capped[max_iter]
+        sol = solver(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg, p=nlp_parameters(config))
         wall = time.perf_counter() - t0
         if self.compiled == "stage":
             self.mapped_time += wall
-        stats = dict(self.solver.stats())
+        stats = dict(solver.stats())
         stats["wall"] = wall
         if not stats.get("success", False):
             from .diagnose import likely_causes
@@ -294,11 +303,12 @@ def build_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
     return OcpSolver(n=n, sample_time=sample_time, drivetrain=dconf, setup=s,
                      solver=_nlpsol(nlp), layout=layout, build_time=time.perf_counter() - t0,
                      basis=basis, compiled=nlp.compiled, library=nlp.library,
-                     upgrade=upgrade if compile is True else None)
+                     upgrade=upgrade if compile is True else None, nlp=nlp)
 
 
-def _nlpsol(nlp: stagewise.StagewiseNlp) -> ca.Function:
-    opts = dict(IPOPT_OPTIONS, grad_f=nlp.grad_f, jac_g=nlp.jac_g, hess_lag=nlp.hess_lag)
+def _nlpsol(nlp: stagewise.StagewiseNlp, extra: dict | None = None) -> ca.Function:
+    opts = dict(IPOPT_OPTIONS, grad_f=nlp.grad_f, jac_g=nlp.jac_g, hess_lag=nlp.hess_lag,
+                **(extra or {}))
     return ca.nlpsol("ams_ocp", "ipopt", nlp.nlp, opts)
 
 
