@@ -1,12 +1,15 @@
-"""Speed of the co-design OCP: one solve at 600 RPM (N = 2100) and a 5-start
-multistart in 2 processes (the first call of a fresh process included).
-Prints times and their ratio to the goals (ratio <= 1 meets the goal). Not a test:
-timings depend on the machine's load."""
+"""Speed of the co-design OCP: one solve at 600 RPM (N = 2100) with the horizon's
+compiled NLP library (the solver built) and with the per-stage functions mapped by
+CasADi (what a first solve at a new N uses), and a 5-start multistart in 2 processes
+(the first call of a fresh process included). Prints times and their ratio to the
+goals (ratio <= 1 meets the goal) and the machine's load (1-minute average). Not a
+test: timings depend on the machine's load."""
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import os
 import subprocess
 import sys
 import time
@@ -14,10 +17,16 @@ import time
 import numpy as np
 
 from ams import ocp
+from ams.ocp import transcription
 from ams.spring_kinds import NoSpring
 
 GOAL_SOLVE = 0.23  # s, one co-design solve (solver built)
 GOAL_MULTISTART = 1.5  # s, 5 starts in 2 processes, repeated call
+
+
+def load() -> str:
+    """The 1-minute load average, for the record beside each timing."""
+    return f"load {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores"
 
 
 def _split(stats: dict) -> tuple[float, float]:
@@ -25,14 +34,8 @@ def _split(stats: dict) -> tuple[float, float]:
     return evals, stats["wall"] - evals
 
 
-def main() -> None:
-    cfg = ocp.OcpConfig()
-    t0 = time.perf_counter()
-    solver = ocp.solver_for(cfg)
-    print(f"build: {time.perf_counter() - t0:.3f} s (N = {cfg.n}, {solver.layout.n_w} variables;"
-          f" C-compiled per-stage functions cached in .cache/ams_jit, shared by every"
-          f" horizon N; a new stage structure compiles in about 1 s)")
-
+def _starts(cfg: ocp.OcpConfig, solver: transcription.OcpSolver, label: str) -> float:
+    """Solve the multistart's starts one by one; print them; return the median wall."""
     times, iters = [], []
     for d0 in ocp.start_designs(cfg):
         w, stats = solver.solve(cfg, ocp.inverse_dynamics_guess(cfg, d0))
@@ -40,38 +43,46 @@ def main() -> None:
         iters.append(stats["iter_count"])
         evals, rest = _split(stats)
         print(f"  start p0 = ({d0[0]:.2f}, {d0[1]:.2f}): {stats['wall']:.3f} s,"
-              f" {stats['iter_count']} it,"
-              f" function evaluations {evals:.3f} s, IPOPT + linear solver {rest:.3f} s,"
-              f" cost {stats['cost']:.6f}")
+              f" {stats['iter_count']} it, function evaluations {evals:.3f} s,"
+              f" IPOPT + linear solver {rest:.3f} s, cost {stats['cost']:.12f}")
     med = float(np.median(times))
-    print(f"co-design solve (median of {len(times)}): {med:.3f} s, {np.median(iters):.0f} it"
-          f" -> ratio to goal {med / GOAL_SOLVE:.2f}")
+    print(f"co-design solve, {label} (median of {len(times)}): {med:.3f} s,"
+          f" {np.median(iters):.0f} it -> ratio to goal {med / GOAL_SOLVE:.2f} ({load()})")
+    return med
 
+
+def main() -> None:
+    cfg = ocp.OcpConfig()
+    dconf = dataclasses.replace(cfg.drivetrain(), theta_init=0.0)
+    t0 = time.perf_counter()
+    solver = transcription.build_solver(cfg.n, cfg.sample_time, dconf, None, "horizon")
+    print(f"build with the horizon's library: {time.perf_counter() - t0:.3f} s (N = {cfg.n},"
+          f" {solver.layout.n_w} variables; compiled once per horizon and stage structure,"
+          f" about 1.5 s, then loaded from .cache/ams_jit)")
+    _starts(cfg, solver, "horizon's compiled library")
     none = dataclasses.replace(cfg, spring=NoSpring())
     w, stats = solver.solve(none, ocp.inverse_dynamics_guess(none, np.zeros(2)))
     print(f"no-spring solve (same solver, design fixed by bounds): {stats['wall']:.3f} s,"
           f" {stats['iter_count']} it")
+    mapped = transcription.build_solver(cfg.n, cfg.sample_time, dconf, None, "stage")
+    _starts(cfg, mapped, "per-stage library mapped over N (a first solve at a new N)")
 
     # The first multistart of a process pays for everything: this process builds its
     # solver while the worker process starts, imports ams and builds its own (see
     # ams.ocp._multistart_shared). Measured in a fresh interpreter, so that nothing
     # built above is reused; imports (before the clock starts) are not part of it.
-    first, repeat = _fresh_multistart()
+    firsts, repeats = zip(*(_fresh_multistart() for _ in range(3)), strict=True)
     for label, wall in (("first call in a fresh process, solver build + worker start-up"
-                         " included", first),
-                        ("repeated call in that process, solvers and worker warm", repeat)):
-        print(f"5-start multistart, 2 processes ({label}): {wall:.3f} s"
-              f" -> ratio to goal {wall / GOAL_MULTISTART:.2f}")
-    t0 = time.perf_counter()
-    r = ocp.solve(cfg, n_jobs=2)
-    wall = time.perf_counter() - t0
-    print(f"5-start multistart, 2 processes (this process, its solver already built, worker"
-          f" starts up): {wall:.3f} s -> ratio {wall / GOAL_MULTISTART:.2f};"
-          f" best A = {r.amplitude:.3f} N m")
+                         " included", float(np.median(firsts))),
+                        ("repeated call in that process, solvers and worker warm",
+                         float(np.median(repeats)))):
+        print(f"5-start multistart, 2 processes ({label}; median of 3): {wall:.3f} s"
+              f" -> ratio to goal {wall / GOAL_MULTISTART:.2f} ({load()})")
     t0 = time.perf_counter()
     ocp.solve(cfg, n_jobs=1)
     wall = time.perf_counter() - t0
-    print(f"5-start multistart, 1 process: {wall:.3f} s -> ratio {wall / GOAL_MULTISTART:.2f}")
+    print(f"5-start multistart, 1 process: {wall:.3f} s -> ratio {wall / GOAL_MULTISTART:.2f}"
+          f" ({load()})")
 
 
 _FRESH = """

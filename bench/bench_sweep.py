@@ -13,13 +13,17 @@ Prints wall and CPU times, IPOPT iterations and their ratios to the goals (ratio
 
 from __future__ import annotations
 
+import json
+import os
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-from ams import stagewise, sweep
+from ams import jit, sweep
 from ams.ocp import OcpConfig
 from ams.spring_kinds import AdaptiveSpring, NoSpring
 
@@ -31,8 +35,39 @@ THETA = (3.0, 3.3, 3.6, 3.9)
 
 
 def _libraries() -> int:
-    return len(list(Path(stagewise.JIT_DIR).glob("*.so"))) if Path(
-        stagewise.JIT_DIR).is_dir() else 0
+    return len(list(jit.jit_dir().glob("*.so"))) if jit.jit_dir().is_dir() else 0
+
+
+def load() -> str:
+    """The 1-minute load average, for the record beside each timing."""
+    return f"load {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores"
+
+
+_CLEAN = """
+import json, sys, tempfile, time
+from pathlib import Path
+from ams import sweep
+from ams.ocp import OcpConfig
+from ams.spring_kinds import AdaptiveSpring, NoSpring
+rpm = [float(r) for r in sys.argv[1].split(",")]
+configs = sweep.grid(OcpConfig(spring=AdaptiveSpring()), rpm=rpm,
+                     springs=[NoSpring(), AdaptiveSpring()])
+with tempfile.TemporaryDirectory() as root:
+    t0 = time.perf_counter()
+    sweep.run(configs, jobs=int(sys.argv[2]), root=Path(root), progress=False)
+    print(json.dumps(time.perf_counter() - t0))
+"""
+
+
+def clean_cache_run() -> float:
+    """Wall time (s) of the rpm sweep (both cases, warm chains) in a fresh process
+    with an empty compiled-library cache ($AMS_JIT_DIR a new temporary directory) and
+    an empty point cache: every C library is compiled and every solver built."""
+    with tempfile.TemporaryDirectory() as lib_dir:
+        env = {**os.environ, "AMS_JIT_DIR": lib_dir}
+        out = subprocess.run([sys.executable, "-c", _CLEAN, ",".join(f"{r}" for r in RPM),
+                              str(JOBS)], check=True, capture_output=True, text=True, env=env)
+        return float(json.loads(out.stdout.strip().splitlines()[-1]))
 
 
 def _run(configs: list[OcpConfig], chains: int, label: str,
@@ -50,7 +85,7 @@ def _run(configs: list[OcpConfig], chains: int, label: str,
           f"{_mean(t.wall[warm], 's')} wall, {_mean(t.cpu[warm], 's')} CPU per point; "
           f"{int((~warm).sum())} cold: {_mean(t.iterations[~warm])} it, "
           f"{_mean(t.wall[~warm], 's')} wall, {_mean(t.cpu[~warm], 's')} CPU per point); "
-          f"{_libraries() - before} C libraries compiled; failed points: "
+          f"{_libraries() - before} C libraries compiled ({load()}); failed points: "
           f"{int((~t.success).sum())}")
     return result, wall
 
@@ -83,14 +118,23 @@ def main() -> None:
     print(f"{len(configs)} points: {len(RPM)} speeds {RPM[0]:.0f}-{RPM[-1]:.0f} RPM x (no spring,"
           f" adaptive), N = {configs[0].n}-{configs[len(RPM) - 1].n}; {JOBS} tasks on this "
           f"machine (shared with other jobs: timings are upper bounds)")
-    first, wall_first = _run(configs, JOBS, "warm, first run (fresh worker processes: solver "
-                             "builds, C libraries not yet in .cache/ams_jit compiled)")
-    print(f"  -> ratio to the clean-cache goal ({GOAL_CLEAN:.0f} s): "
-          f"{wall_first / GOAL_CLEAN:.2f} (only a clean .cache/ams_jit measures it fully)")
-    warm, wall_warm = _run(configs, JOBS, "warm, repeated (solvers built)")
-    print(f"  -> ratio to the goal ({GOAL_CACHED:.0f} s): {wall_warm / GOAL_CACHED:.2f}")
+    cleans = [clean_cache_run() for _ in range(2)]
+    clean = float(np.median(cleans))
+    print(f"warm, clean caches (fresh process, empty compiled-library and point caches; "
+          f"median of {len(cleans)}: {', '.join(f'{c:.1f}' for c in cleans)} s): {clean:.2f} s"
+          f" -> ratio to the goal ({GOAL_CLEAN:.0f} s): {clean / GOAL_CLEAN:.2f} ({load()})")
+    _run(configs, JOBS, "warm, first run in this process (compiled libraries cached, "
+         "fresh worker processes build their solvers)")
+    walls = []
+    for _ in range(3):
+        warm, wall = _run(configs, JOBS, "warm, repeated (solvers built)")
+        walls.append(wall)
+    wall_warm = float(np.median(walls))
+    print(f"  -> median of 3 {wall_warm:.2f} s, ratio to the goal ({GOAL_CACHED:.0f} s): "
+          f"{wall_warm / GOAL_CACHED:.2f} ({load()})")
     cold, wall_cold = _run(configs, len(configs), "cold (a multistart per point)")
-    print(f"  -> ratio to the goal ({GOAL_CACHED:.0f} s): {wall_cold / GOAL_CACHED:.2f}")
+    print(f"  -> ratio to the goal ({GOAL_CACHED:.0f} s): {wall_cold / GOAL_CACHED:.2f}"
+          f" ({load()})")
     it_warm, it_cold = warm.table.iterations.sum(), cold.table.iterations.sum()
     print(f"warm / cold: wall {wall_warm / wall_cold:.2f}, iterations {it_warm / it_cold:.2f}")
     dc = np.abs(warm.table.cost - cold.table.cost) / np.abs(cold.table.cost)
