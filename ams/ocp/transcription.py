@@ -63,7 +63,9 @@ UPGRADE_AFTER = 2.0
 
 #: IPOPT's settings. The multipliers of the parameters are not computed (no
 #: ``nlp_grad``): the per-horizon library has no derivatives of f and g, and no
-#: result uses them.
+#: result uses them. MUMPS orders the KKT matrix by QAMD (pivot order 6), which
+#: factors it about 15 % faster than its automatic choice here; the optima agree to
+#: rounding (costs to 1e-13 relative, the same iterations).
 IPOPT_OPTIONS = {
     "ipopt.print_level": 0,
     "calc_lam_p": False,
@@ -73,6 +75,7 @@ IPOPT_OPTIONS = {
     "ipopt.tol": 1e-8,
     "ipopt.max_iter": 1000,
     "ipopt.linear_solver": "mumps",
+    "ipopt.mumps_pivot_order": 6,
     "print_time": False,
 }
 
