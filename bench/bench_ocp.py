@@ -17,7 +17,7 @@ import time
 import numpy as np
 
 from ams import ocp
-from ams.ocp import transcription
+from ams.ocp import solver as ocp_solver
 from ams.spring_kinds import NoSpring
 
 GOAL_SOLVE = 0.23  # s, one co-design solve (solver built)
@@ -34,7 +34,7 @@ def _split(stats: dict) -> tuple[float, float]:
     return evals, stats["wall"] - evals
 
 
-def _starts(cfg: ocp.OcpConfig, solver: transcription.OcpSolver, label: str) -> float:
+def _starts(cfg: ocp.OcpConfig, solver: ocp_solver.OcpSolver, label: str) -> float:
     """Solve the multistart's starts one by one; print them; return the median wall."""
     times, iters = [], []
     for d0 in ocp.start_designs(cfg):
@@ -55,7 +55,7 @@ def main() -> None:
     cfg = ocp.OcpConfig()
     dconf = dataclasses.replace(cfg.drivetrain(), theta_init=0.0)
     t0 = time.perf_counter()
-    solver = transcription.build_solver(cfg.n, cfg.sample_time, dconf, None, "horizon")
+    solver = ocp_solver.build_solver(cfg.n, cfg.sample_time, dconf, None, "horizon")
     print(f"build with the horizon's library: {time.perf_counter() - t0:.3f} s (N = {cfg.n},"
           f" {solver.layout.n_w} variables; compiled once per horizon and stage structure,"
           f" about 1.5 s, then loaded from .cache/ams_jit)")
@@ -64,7 +64,7 @@ def main() -> None:
     w, stats = solver.solve(none, ocp.inverse_dynamics_guess(none, np.zeros(2)))
     print(f"no-spring solve (same solver, design fixed by bounds): {stats['wall']:.3f} s,"
           f" {stats['iter_count']} it")
-    mapped = transcription.build_solver(cfg.n, cfg.sample_time, dconf, None, "stage")
+    mapped = ocp_solver.build_solver(cfg.n, cfg.sample_time, dconf, None, "stage")
     _starts(cfg, mapped, "per-stage library mapped over N (a first solve at a new N)")
 
     # The first multistart of a process pays for everything: this process builds its

@@ -14,7 +14,7 @@ import pytest
 
 from ams import jit, ocp, stagewise
 from ams.ocp import OcpConfig, SpeedBounds
-from ams.ocp import transcription as tr
+from ams.ocp import solver as ocp_solver
 from ams.params import default_setup
 
 SETUP = default_setup()
@@ -87,7 +87,7 @@ def test_solver_switches_to_the_horizon_library(tmp_path, monkeypatch) -> None:
     its solves have taken UPGRADE_AFTER s (here 0), then solves with it: the same
     optimum (cost to 1e-12 relative, same iterations)."""
     monkeypatch.setenv("AMS_JIT_DIR", str(tmp_path))
-    monkeypatch.setattr(tr, "UPGRADE_AFTER", 0.0)
+    monkeypatch.setattr(ocp_solver, "UPGRADE_AFTER", 0.0)
     cfg = dataclasses.replace(SMALL, intervals=503)  # a horizon no other test builds
     solver = ocp.solver_for(cfg)
     assert solver.compiled == "stage" and solver.library.startswith(str(tmp_path))

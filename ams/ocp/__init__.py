@@ -2,8 +2,8 @@
 
 * :mod:`~ams.ocp.problem` -- settings (:class:`OcpConfig`), result, errors;
 * :mod:`~ams.ocp.bounds` -- speed, torque and design bounds (Eq. 8b-8e);
-* :mod:`~ams.ocp.transcription` -- the NLP (trapezoidal multiple shooting, Eq. 7b)
-  and its IPOPT solver, built once per structure;
+* :mod:`~ams.ocp.transcription` -- the NLP (trapezoidal multiple shooting, Eq. 7b);
+* :mod:`~ams.ocp.solver` -- its IPOPT solver, built once per structure;
 * :mod:`~ams.ocp.guess` -- initial guesses and the multistart's designs;
 * :mod:`~ams.ocp.solution` -- the result with the Table 3 figures of merit;
 * :mod:`~ams.ocp.multistart` -- :func:`solve`;
@@ -34,7 +34,7 @@ from .bounds import (
 )
 from .diagnose import MARGIN, check_feasible, likely_causes, spring_energy_range
 from .guess import inverse_dynamics_guess, start_designs, warm_guess
-from .multistart import solve
+from .multistart import WARM_MAX_ITER, solve
 from .problem import (
     DEFAULT_ALPHA,
     MAX_INTERVALS,
@@ -49,14 +49,11 @@ from .problem import (
     config_from_dict,
 )
 from .solution import make_result
+from .solver import IPOPT_OPTIONS, UPGRADE_AFTER, OcpSolver, build_solver, solver_for
 from .transcription import (
-    IPOPT_OPTIONS,
     Layout,
-    OcpSolver,
-    build_solver,
     nlp_parameters,
     objective,
-    solver_for,
     stage_function,
     variable_bounds,
 )
@@ -64,8 +61,9 @@ from .transcription import (
 __all__ = [
     "BASES", "DEFAULT_ALPHA", "IPOPT_OPTIONS", "LOWERS", "MARGIN", "MAX_INTERVALS",
     "N_ANGLE_PARAMS", "N_ANGLE_ROWS", "N_TRAPEZOID_ROWS", "RAMPS", "REFERENCE_CYCLES",
-    "REFERENCE_INTERVALS", "REFERENCE_RPM", "Layout", "OcpConfig", "OcpInfeasibleError",
-    "OcpResult", "OcpSolveError", "OcpSolver", "SpeedBounds", "angle_bound_parameters",
+    "REFERENCE_INTERVALS", "REFERENCE_RPM", "UPGRADE_AFTER", "WARM_MAX_ITER", "Layout",
+    "OcpConfig", "OcpInfeasibleError", "OcpResult", "OcpSolveError", "OcpSolver", "SpeedBounds",
+    "angle_bound_parameters",
     "angle_rows", "angle_step", "as_dict", "build_solver", "check_feasible",
     "config_from_dict", "constraint_bounds", "design_bounds", "inverse_dynamics_guess",
     "likely_causes", "make_result", "nlp_parameters", "objective", "ramp_steps", "solve",

@@ -13,7 +13,7 @@ from .diagnose import check_feasible
 from .guess import inverse_dynamics_guess, start_designs, warm_guess
 from .problem import OcpConfig, OcpResult, OcpSolveError
 from .solution import make_result
-from .transcription import solver_for
+from .solver import solver_for
 
 __all__ = ["WARM_MAX_ITER", "solve"]
 

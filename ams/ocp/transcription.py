@@ -14,70 +14,36 @@ and the cost (Eq. 8a, times Ts, which does not move the optimum) is the quadrati
 
 evaluated on the whole vector (:func:`objective`).
 
-One solver is built per *structure* (horizon, spring structure, linkage choices,
-speed-bound basis) and reused; ``theta_init`` and ``alpha`` are NLP parameters.
+The IPOPT solver of this NLP is built in :mod:`ams.ocp.solver`.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import time
 from collections.abc import Callable
-from concurrent.futures import Future
 from dataclasses import dataclass
-from functools import cache
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from .. import drivetrain, stagewise
+from .. import drivetrain
 from ..drivetrain import DrivetrainConfig
-from ..params import Setup, setup_or_default
+from ..params import Setup
 from .bounds import (
     N_ANGLE_PARAMS,
     angle_bound_parameters,
     angle_rows,
-    constraint_bounds,
     design_bounds,
     speed_bounds,
 )
-from .problem import OcpConfig, OcpSolveError
+from .problem import OcpConfig
 
 __all__ = [
-    "IPOPT_OPTIONS",
-    "UPGRADE_AFTER",
     "Layout",
-    "OcpSolver",
-    "build_solver",
     "nlp_parameters",
     "objective",
-    "solver_for",
     "stage_function",
     "variable_bounds",
 ]
-
-#: Solve time (s) with the mapped per-stage functions after which a solver compiles
-#: its per-horizon library in the background (about what the compile costs).
-UPGRADE_AFTER = 2.0
-
-#: IPOPT's settings. The multipliers of the parameters are not computed (no
-#: ``nlp_grad``): the per-horizon library has no derivatives of f and g, and no
-#: result uses them. MUMPS orders the KKT matrix by QAMD (pivot order 6), which
-#: factors it about 15 % faster than its automatic choice here; the optima agree to
-#: rounding (costs to 1e-13 relative, the same iterations).
-IPOPT_OPTIONS = {
-    "ipopt.print_level": 0,
-    "calc_lam_p": False,
-    "no_nlp_grad": True,
-    "ipopt.sb": "yes",
-    "ipopt.mu_strategy": "adaptive",
-    "ipopt.tol": 1e-8,
-    "ipopt.max_iter": 1000,
-    "ipopt.linear_solver": "mumps",
-    "ipopt.mumps_pivot_order": 6,
-    "print_time": False,
-}
 
 
 @dataclass(frozen=True)
@@ -190,134 +156,3 @@ def variable_bounds(config: OcpConfig, layout: Layout) -> tuple[np.ndarray, np.n
     lbw[th[-1]] = ubw[th[-1]] = config.revolutions * 2 * np.pi
     lbw[layout.omega()[0]] = ubw[layout.omega()[0]] = 0.0
     return lbw, ubw
-
-
-@dataclass
-class OcpSolver:
-    """An IPOPT solver for one NLP structure, built once and reused for many solves
-    (different bounds, fixed designs, theta_init, alpha, initial guesses); ``n``
-    intervals of ``sample_time`` s, ``build_time`` in s."""
-
-    n: int
-    sample_time: float
-    drivetrain: DrivetrainConfig
-    setup: Setup
-    solver: ca.Function
-    layout: Layout
-    build_time: float
-    basis: str = "time"
-    compiled: str = "none"
-    library: str = ""
-    upgrade: Callable[[bool], stagewise.StagewiseNlp | Future] | None = None
-    mapped_time: float = 0.0
-    pending: Future | None = None
-    nlp: stagewise.StagewiseNlp | None = None
-    capped: dict = dataclasses.field(default_factory=dict)
-
-    def _refresh(self) -> None:
-        """Switch to the per-horizon C library (:mod:`ams.stagewise`) once it is on
-        disk or compiled by :attr:`pending`; start compiling it in the background once
-        the solves with the mapped per-stage functions have taken
-        :data:`UPGRADE_AFTER` s. The two give the same numbers."""
-        if self.compiled != "stage" or self.upgrade is None:
-            return
-        nlp = None
-        if self.pending is not None and self.pending.done():
-            nlp, self.pending = self.pending.result(), None
-        if nlp is None and self.pending is None and Path(self.library).exists():
-            nlp = self.upgrade(wait=True)
-        if nlp is not None:
-            self.solver, self.compiled, self.nlp, self.capped = _nlpsol(nlp), nlp.compiled, nlp, {}
-        elif self.pending is None and self.mapped_time >= UPGRADE_AFTER:
-            self.pending = self.upgrade(wait=False)
-
-    def solve(self, config: OcpConfig, guess: np.ndarray, max_iter: int | None = None
-              ) -> tuple[np.ndarray, dict]:
-        """Solve for the bounds of ``config`` from initial guess w0; return (w, stats).
-        ``max_iter``: IPOPT's iteration limit for this solve (default that of
-        :data:`IPOPT_OPTIONS`; a solver with another limit is built once and kept).
-
-        Raises :class:`~ams.ocp.problem.OcpSolveError` unless IPOPT reports success
-        (the last iterate is never returned), and ``ValueError`` if ``config`` has
-        another structure than this solver.
-        """
-        structure = dataclasses.replace(config.drivetrain(), theta_init=0.0)
-        basis = config.bounds.basis
-        if (config.n, config.sample_time, structure, basis) != (
-                self.n, self.sample_time, self.drivetrain, self.basis):
-            raise ValueError(f"config (N = {config.n}, {structure}, {basis} bounds) does not "
-                             f"match this solver (N = {self.n}, {self.drivetrain}, "
-                             f"{self.basis} bounds)")
-        lbw, ubw = variable_bounds(config, self.layout)
-        lbg, ubg = constraint_bounds(config)
-        w0 = np.clip(guess, lbw, ubw)
-        self._refresh()
-        t0 = time.perf_counter()
-        solver = self.solver
-        if max_iter is not None and self.nlp is not None:
-            if max_iter not in self.capped:
-                self.capped[max_iter] = _nlpsol(self.nlp, {"ipopt.max_iter": int(max_iter)})
-            solver = self.capped[max_iter]
-        sol = solver(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg, p=nlp_parameters(config))
-        wall = time.perf_counter() - t0
-        if self.compiled == "stage":
-            self.mapped_time += wall
-        stats = dict(solver.stats())
-        stats["wall"] = wall
-        if not stats.get("success", False):
-            from .diagnose import likely_causes
-
-            status = str(stats.get("return_status", "unknown"))
-            raise OcpSolveError(status, f"rpm={config.rpm}, theta_init={config.theta_init}, "
-                                        f"spring={config.spring.name}"
-                                + likely_causes(config, self.layout, np.asarray(sol["x"]).ravel(),
-                                                status))
-        w = np.asarray(sol["x"]).ravel()
-        stats["cost"] = float(sol["f"])
-        return w, stats
-
-
-@cache
-def build_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
-                 setup: Setup | None = None, compile: bool | str = True, basis: str = "time"
-                 ) -> OcpSolver:
-    """Build (once per structure, then cached in this process) the IPOPT solver of
-    the OCP (Eq. 7-8) with N = n intervals of ``sample_time`` s and speed bounds in
-    ``basis`` ("time": variable bounds; "angle": constraint rows, Eq. 8b).
-    ``drivetrain.theta_init`` is ignored: theta_init is an NLP parameter. ``compile``:
-    see :func:`ams.stagewise.build`; True (the default) uses the horizon's compiled
-    library if it is on disk, else the per-stage one, and compiles the horizon's in
-    the background once the solves have taken :data:`UPGRADE_AFTER` s."""
-    s = setup_or_default(setup)
-    t0 = time.perf_counter()
-    dconf = dataclasses.replace(drivetrain, theta_init=0.0)
-    layout = Layout(n, dconf.spring.n_design)
-    data = np.zeros((1, n))
-    stage = stage_function(dconf, s, sample_time, basis)
-    args = (stage, layout.stage_index(), layout.n_w, data, stage.size1_in(2))
-    cost = objective(layout, sample_time)
-    nlp = stagewise.build(*args, compile=compile, objective=cost)
-
-    def upgrade(wait: bool) -> stagewise.StagewiseNlp | Future:
-        if wait:
-            return stagewise.build(*args, compile=True, objective=cost)
-        return stagewise.compile_horizon_later(*args, objective=cost)
-
-    return OcpSolver(n=n, sample_time=sample_time, drivetrain=dconf, setup=s,
-                     solver=_nlpsol(nlp), layout=layout, build_time=time.perf_counter() - t0,
-                     basis=basis, compiled=nlp.compiled, library=nlp.library,
-                     upgrade=upgrade if compile is True else None, nlp=nlp)
-
-
-def _nlpsol(nlp: stagewise.StagewiseNlp, extra: dict | None = None) -> ca.Function:
-    opts = dict(IPOPT_OPTIONS, grad_f=nlp.grad_f, jac_g=nlp.jac_g, hess_lag=nlp.hess_lag,
-                **(extra or {}))
-    return ca.nlpsol("ams_ocp", "ipopt", nlp.nlp, opts)
-
-
-def solver_for(config: OcpConfig, setup: Setup | None = None, compile: bool = True
-               ) -> OcpSolver:
-    """The (cached) IPOPT solver of Eq. 7-8 for the structure of ``config``."""
-    dconf = dataclasses.replace(config.drivetrain(), theta_init=0.0)
-    return build_solver(config.n, config.sample_time, dconf, setup_or_default(setup), compile,
-                        config.bounds.basis)
