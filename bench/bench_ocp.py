@@ -36,9 +36,12 @@ def _split(stats: dict) -> tuple[float, float]:
 
 def _starts(cfg: ocp.OcpConfig, solver: ocp_solver.OcpSolver, label: str) -> float:
     """Solve the multistart's starts one by one; print them; return the median wall."""
-    times, iters = [], []
+    times, iters, cpus = [], [], []
     for d0 in ocp.start_designs(cfg):
-        w, stats = solver.solve(cfg, ocp.inverse_dynamics_guess(cfg, d0))
+        w0 = ocp.inverse_dynamics_guess(cfg, d0)
+        c0 = time.process_time()
+        w, stats = solver.solve(cfg, w0)
+        cpus.append(time.process_time() - c0)
         times.append(stats["wall"])
         iters.append(stats["iter_count"])
         evals, rest = _split(stats)
@@ -46,8 +49,9 @@ def _starts(cfg: ocp.OcpConfig, solver: ocp_solver.OcpSolver, label: str) -> flo
               f" {stats['iter_count']} it, function evaluations {evals:.3f} s,"
               f" IPOPT + linear solver {rest:.3f} s, cost {stats['cost']:.12f}")
     med = float(np.median(times))
-    print(f"co-design solve, {label} (median of {len(times)}): {med:.3f} s,"
-          f" {np.median(iters):.0f} it -> ratio to goal {med / GOAL_SOLVE:.2f} ({load()})")
+    print(f"co-design solve, {label} (median of {len(times)}): {med:.3f} s wall"
+          f" ({np.median(cpus):.3f} s CPU), {np.median(iters):.0f} it -> ratio to goal"
+          f" {med / GOAL_SOLVE:.2f} ({load()})")
     return med
 
 
