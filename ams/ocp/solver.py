@@ -5,7 +5,7 @@ basis) and reused; ``theta_init`` and ``alpha`` are NLP parameters.
 The NLP's functions come from :mod:`ams.stagewise`: the horizon's compiled library if
 it is on disk, else the per-stage library mapped over the horizon, swapped for the
 horizon's library (compiled in the background) once the solves have taken
-:data:`UPGRADE_AFTER` s.
+:data:`UPGRADE_AFTER` s of CPU.
 """
 
 from __future__ import annotations
@@ -30,9 +30,11 @@ from .transcription import Layout, nlp_parameters, objective, stage_function, va
 
 __all__ = ["IPOPT_OPTIONS", "UPGRADE_AFTER", "OcpSolver", "build_solver", "solver_for"]
 
-#: Solve time (s) with the mapped per-stage functions after which a solver compiles
-#: its per-horizon library in the background (about what the compile costs).
-UPGRADE_AFTER = 2.0
+#: CPU time (s) of the solves with the mapped per-stage functions after which a solver
+#: compiles its per-horizon library in the background (about twice what the compile
+#: costs; a single cold multistart at 600 RPM stays below it, a theta_init sweep at one
+#: speed passes it after some ten points).
+UPGRADE_AFTER = 3.0
 
 #: IPOPT's settings. The multipliers of the parameters are not computed (no
 #: ``nlp_grad``): the per-horizon library has no derivatives of f and g, and no
@@ -70,7 +72,7 @@ class OcpSolver:
     compiled: str = "none"
     library: str = ""
     upgrade: Callable[[bool], stagewise.StagewiseNlp | Future] | None = None
-    mapped_time: float = 0.0
+    mapped_time: float = 0.0  # s of CPU
     pending: Future | None = None
     nlp: stagewise.StagewiseNlp | None = None
     capped: dict = dataclasses.field(default_factory=dict)
@@ -79,7 +81,7 @@ class OcpSolver:
         """Switch to the per-horizon C library (:mod:`ams.stagewise`) once it is on
         disk or compiled by :attr:`pending`; start compiling it in the background once
         the solves with the mapped per-stage functions have taken
-        :data:`UPGRADE_AFTER` s. The two give the same numbers."""
+        :data:`UPGRADE_AFTER` s of CPU. The two give the same numbers."""
         if self.compiled != "stage" or self.upgrade is None:
             return
         nlp = None
@@ -113,16 +115,16 @@ class OcpSolver:
         lbg, ubg = constraint_bounds(config)
         w0 = np.clip(guess, lbw, ubw)
         self._refresh()
-        t0 = time.perf_counter()
         solver = self.solver
         if max_iter is not None and self.nlp is not None:
             if max_iter not in self.capped:
                 self.capped[max_iter] = _nlpsol(self.nlp, {"ipopt.max_iter": int(max_iter)})
             solver = self.capped[max_iter]
+        t0, c0 = time.perf_counter(), time.process_time()
         sol = solver(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg, p=nlp_parameters(config))
         wall = time.perf_counter() - t0
         if self.compiled == "stage":
-            self.mapped_time += wall
+            self.mapped_time += time.process_time() - c0
         stats = dict(solver.stats())
         stats["wall"] = wall
         if not stats.get("success", False):
@@ -148,7 +150,7 @@ def build_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
     ``drivetrain.theta_init`` is ignored: theta_init is an NLP parameter. ``compile``:
     see :func:`ams.stagewise.build`; True (the default) uses the horizon's compiled
     library if it is on disk, else the per-stage one, and compiles the horizon's in
-    the background once the solves have taken :data:`UPGRADE_AFTER` s."""
+    the background once the solves have taken :data:`UPGRADE_AFTER` s of CPU."""
     s = setup_or_default(setup)
     t0 = time.perf_counter()
     dconf = dataclasses.replace(drivetrain, theta_init=0.0)
