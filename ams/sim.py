@@ -35,7 +35,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from .jit import JIT_DIR
+from .stagewise import JIT_DIR
 
 __all__ = ["MAX_SUBSTEPS", "METHODS", "CompiledStep", "SimResult", "compiled_step", "simulate",
            "step_function"]
