@@ -26,8 +26,9 @@ Compiled to C (:mod:`ams.jit`, libraries cached on disk), in two granularities:
   (:func:`structure_key`; the horizon is not part of the key, so one library serves
   every N), mapped over the horizon by CasADi (MX);
 * ``"horizon"``: the whole mapped NLP functions (f, g, gradient, Jacobian, Lagrangian
-  Hessian) of one horizon, keyed by :func:`horizon_key` (about 1.5 s to compile; their
-  evaluations take about half the time of the mapped ones).
+  Hessian) of one horizon, keyed by :func:`horizon_key` (about 1.5 s to compile;
+  their evaluations take about a quarter less time than the mapped ones at N = 2100,
+  most of what remains being the stages' own arithmetic).
 """
 
 from __future__ import annotations
