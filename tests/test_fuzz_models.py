@@ -45,6 +45,7 @@ from ams import (  # noqa: E402
     dependencies,
     drawings,
     drivetrain,
+    jit,
     params,
     plots,
     resimulate,
@@ -65,10 +66,11 @@ from ams.ocp import (  # noqa: E402
     solution,
     transcription,
 )
+from ams.ocp import solver as ocp_solver  # noqa: E402
 
-MODULES = (problem, bounds, transcription, guess, solution, multistart, diagnose, periodic,
-           drivetrain, sim, spring_kinds, backend, angles, stagewise, resimulate, cache,
-           dependencies, scorecard, scorecard_reference, coverage, plots, drawings)
+MODULES = (problem, bounds, transcription, ocp_solver, guess, solution, multistart, diagnose,
+           periodic, jit, drivetrain, sim, spring_kinds, backend, angles, stagewise, resimulate,
+           cache, dependencies, scorecard, scorecard_reference, coverage, plots, drawings)
 #: Public callables without an entry, and why.
 EXEMPT = {
     # exception and warning classes
@@ -79,7 +81,16 @@ EXEMPT = {
     # result records built by a function
     "ocp.problem.OcpResult": "a result record built by ocp.solve()",
     "ocp.periodic.PeriodicResult": "a result record built by solve_grid()/solve_time_domain()",
-    "ocp.transcription.OcpSolver": "a record built by build_solver() (via solver_for())",
+    "ocp.solver.OcpSolver": "a record built by build_solver() (via solver_for())",
+    # C compilation and its disk cache: CasADi functions, names and paths, no numbers
+    # (tested in test_jit and test_stagewise)
+    "jit.claim": "takes a library path, no numbers",
+    "stagewise.compile_horizon_later": "starts a background C compile; it checks its inputs "
+                                       "as build() does (the same check, fuzzed there)",
+    "jit.compile_function": "takes a CasADi function and a directory, no numbers",
+    "jit.compile_library": "takes CasADi functions, names and a directory, no numbers",
+    "jit.library_path": "takes names and a directory, no numbers",
+    "jit.load_library": "takes a path and names, no numbers",
     "drivetrain.ModelFunctions": "a record of CasADi functions built by model_functions()",
     "sim.SimResult": "a result record built by simulate()",
     "sim.CompiledStep": "built by compiled_step() from a CasADi function and a library path",
@@ -170,7 +181,7 @@ def _cost_at_ones(cost: Callable) -> np.ndarray:
 @functools.cache
 def solved() -> tuple[np.ndarray, dict, Any]:
     """(w, stats) of one solve of the tiny OCP and its result from ocp.solve()."""
-    solver = transcription.solver_for(CFG, compile=False)
+    solver = ocp_solver.solver_for(CFG, compile=False)
     w, stats = solver.solve(CFG, guess.inverse_dynamics_guess(CFG, P))
     return w, stats, multistart.solve(CFG, compile=False)
 
@@ -225,6 +236,7 @@ TABLE: list[Entry] = [
                               "par": [62.8, 0.1, np.pi / 2, 2 * np.pi, 0.3]},
           ("theta", "omega", "par", "par[0]", "par[1]", "par[2]", "par[4]")),
     # ocp.transcription
+    Entry(jit.jit_dir, {}),
     Entry(transcription.Layout, {"n": 30, "n_p": 2}),
     Entry(transcription.nlp_parameters, {"config": CFG_ANGLE}),
     Entry(evaluated(transcription.variable_bounds, _unbounded_as_huge),
@@ -234,7 +246,7 @@ TABLE: list[Entry] = [
     Entry(evaluated(transcription.stage_function,
                     lambda f: [np.asarray(y) for y in f(*STAGE_ARGS.values())]),
           {"dconf": DCONF, "setup": SETUP, "ts": 5e-3, "basis": "time"}),
-    Entry(evaluated(transcription.solver_for, lambda s: s.layout.n_w),
+    Entry(evaluated(ocp_solver.solver_for, lambda s: s.layout.n_w),
           {"config": CFG, "setup": None, "compile": False}, ("config", "setup")),
     # ocp.guess, ocp.solution, ocp.multistart, ocp.diagnose
     Entry(guess.inverse_dynamics_guess, {"config": CFG, "design": P, "setup": None}),
@@ -321,6 +333,9 @@ TABLE: list[Entry] = [
           {"stage": STAGE, "index": np.array([[0, 1], [1, 2]]), "n_w": 3,
            "data": np.zeros((1, 2)), "n_par": 1, "compile": False, "objective": None},
           ("stage", "index", "n_w", "data", "n_par")),
+    Entry(stagewise.horizon_key, {"stage": STAGE, "index": np.array([[0, 1], [1, 2]]),
+                                  "n_w": 3, "data": np.zeros((1, 2)), "n_par": 1,
+                                  "objective": None}, ("stage", "index", "n_w", "data", "n_par")),
     # re-simulation
     Entry(resimulate.resimulate, lambda: {"result": solved()[2], "setup": None, "rtol": 1e-8,
                                           "atol": 1e-8, "open_loop": True, "substeps": 4},

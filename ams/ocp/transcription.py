@@ -14,56 +14,37 @@ and the cost (Eq. 8a, times Ts, which does not move the optimum) is the quadrati
 
 evaluated on the whole vector (:func:`objective`).
 
-One solver is built per *structure* (horizon, spring structure, linkage choices,
-speed-bound basis) and reused; ``theta_init`` and ``alpha`` are NLP parameters.
+The IPOPT solver of this NLP is built in :mod:`ams.ocp.solver`.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cache
 
 import casadi as ca
 import numpy as np
 
-from .. import drivetrain, stagewise
+from .. import drivetrain
 from ..checks import check_choice, check_instance, check_integer, check_number
 from ..drivetrain import DrivetrainConfig
-from ..params import Setup, setup_or_default
+from ..params import Setup
 from .bounds import (
     N_ANGLE_PARAMS,
     angle_bound_parameters,
     angle_rows,
-    constraint_bounds,
     design_bounds,
     speed_bounds,
 )
-from .problem import MAX_INTERVALS, OcpConfig, OcpSolveError
+from .problem import MAX_INTERVALS, OcpConfig
 
 __all__ = [
-    "IPOPT_OPTIONS",
     "Layout",
-    "OcpSolver",
-    "build_solver",
     "nlp_parameters",
     "objective",
-    "solver_for",
     "stage_function",
     "variable_bounds",
 ]
-
-IPOPT_OPTIONS = {
-    "ipopt.print_level": 0,
-    "ipopt.sb": "yes",
-    "ipopt.mu_strategy": "adaptive",
-    "ipopt.tol": 1e-8,
-    "ipopt.max_iter": 1000,
-    "ipopt.linear_solver": "mumps",
-    "print_time": False,
-}
 
 
 @dataclass(frozen=True)
@@ -192,86 +173,3 @@ def variable_bounds(config: OcpConfig, layout: Layout) -> tuple[np.ndarray, np.n
     lbw[th[-1]] = ubw[th[-1]] = config.revolutions * 2 * np.pi
     lbw[layout.omega()[0]] = ubw[layout.omega()[0]] = 0.0
     return lbw, ubw
-
-
-@dataclass
-class OcpSolver:
-    """An IPOPT solver for one NLP structure, built once and reused for many solves
-    (different bounds, fixed designs, theta_init, alpha, initial guesses); ``n``
-    intervals of ``sample_time`` s, ``build_time`` in s."""
-
-    n: int
-    sample_time: float
-    drivetrain: DrivetrainConfig
-    setup: Setup
-    solver: ca.Function
-    layout: Layout
-    build_time: float
-    basis: str = "time"
-
-    def solve(self, config: OcpConfig, guess: np.ndarray) -> tuple[np.ndarray, dict]:
-        """Solve for the bounds of ``config`` from initial guess w0; return (w, stats).
-
-        Raises :class:`~ams.ocp.problem.OcpSolveError` unless IPOPT reports success
-        (the last iterate is never returned), and ``ValueError`` if ``config`` has
-        another structure than this solver.
-        """
-        structure = dataclasses.replace(config.drivetrain(), theta_init=0.0)
-        basis = config.bounds.basis
-        if (config.n, config.sample_time, structure, basis) != (
-                self.n, self.sample_time, self.drivetrain, self.basis):
-            raise ValueError(f"config (N = {config.n}, {structure}, {basis} bounds) does not "
-                             f"match this solver (N = {self.n}, {self.drivetrain}, "
-                             f"{self.basis} bounds)")
-        lbw, ubw = variable_bounds(config, self.layout)
-        lbg, ubg = constraint_bounds(config)
-        w0 = np.clip(guess, lbw, ubw)
-        t0 = time.perf_counter()
-        sol = self.solver(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg,
-                          p=nlp_parameters(config))
-        wall = time.perf_counter() - t0
-        stats = dict(self.solver.stats())
-        stats["wall"] = wall
-        if not stats.get("success", False):
-            from .diagnose import likely_causes
-
-            status = str(stats.get("return_status", "unknown"))
-            raise OcpSolveError(status, f"rpm={config.rpm}, theta_init={config.theta_init}, "
-                                        f"spring={config.spring.name}"
-                                + likely_causes(config, self.layout, np.asarray(sol["x"]).ravel(),
-                                                status))
-        w = np.asarray(sol["x"]).ravel()
-        stats["cost"] = float(sol["f"])
-        return w, stats
-
-
-@cache
-def build_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
-                 setup: Setup | None = None, compile: bool = True, basis: str = "time"
-                 ) -> OcpSolver:
-    """Build (once per structure, then cached in this process) the IPOPT solver of
-    the OCP (Eq. 7-8) with N = n intervals of ``sample_time`` s and speed bounds in
-    ``basis`` ("time": variable bounds; "angle": constraint rows, Eq. 8b).
-    ``drivetrain.theta_init`` is ignored: theta_init is an NLP parameter."""
-    s = setup_or_default(setup)
-    t0 = time.perf_counter()
-    dconf = dataclasses.replace(drivetrain, theta_init=0.0)
-    layout = Layout(n, dconf.spring.n_design)
-    data = np.zeros((1, n))
-    stage = stage_function(dconf, s, sample_time, basis)
-    nlp = stagewise.build(stage, layout.stage_index(), layout.n_w, data,
-                          n_par=stage.size1_in(2), compile=compile,
-                          objective=objective(layout, sample_time))
-    opts = dict(IPOPT_OPTIONS, grad_f=nlp.grad_f, jac_g=nlp.jac_g, hess_lag=nlp.hess_lag)
-    solver = ca.nlpsol("ams_ocp", "ipopt", nlp.nlp, opts)
-    return OcpSolver(n=n, sample_time=sample_time, drivetrain=dconf, setup=s, solver=solver,
-                     layout=layout, build_time=time.perf_counter() - t0, basis=basis)
-
-
-def solver_for(config: OcpConfig, setup: Setup | None = None, compile: bool = True
-               ) -> OcpSolver:
-    """The (cached) IPOPT solver of Eq. 7-8 for the structure of ``config``."""
-    check_instance("config", config, OcpConfig)
-    dconf = dataclasses.replace(config.drivetrain(), theta_init=0.0)
-    return build_solver(config.n, config.sample_time, dconf, setup_or_default(setup), compile,
-                        config.bounds.basis)
