@@ -115,6 +115,7 @@ def neighbour_order(points: Sequence[OcpConfig]) -> list[int]:
     angle, or the same angle at the next speed. (Warm starts across both, e.g. from
     600 RPM at one angle to 300 RPM at the next, took hundreds of iterations or
     failed.)"""
+    check_sequence("points", points, OcpConfig)
     speeds = sorted({float(p.rpm) for p in points})
     order: list[int] = []
     for k, rpm in enumerate(speeds):

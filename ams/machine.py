@@ -24,9 +24,10 @@ import numpy as np
 
 from . import linkage as lk
 from . import mechanism as mech
+from .checks import check_instance
 from .ocp import OcpConfig, SpeedBounds
 from .params import Linkage, Load, Motor, Setup, default_setup
-from .spring_kinds import SpringKind
+from .spring_kinds import KINDS_TUPLE, SpringKind
 
 __all__ = ["Machine", "MachineFileError", "SCHEMA", "configs", "load_machine",
            "read_table"]
@@ -296,6 +297,8 @@ def configs(machine: Machine, spring: SpringKind) -> list[OcpConfig]:
     """The OCPs of the envelope's points (rpm-major) with ``spring``: N = round((revolutions
     + 1/2) (60 / rpm) / sample_time) intervals (the revolutions at the mean speed plus the
     ramps, as Sec. 3.3's N = 2100 at 600 RPM and Ts = 0.5 ms)."""
+    check_instance("machine", machine, Machine)
+    check_instance("spring", spring, KINDS_TUPLE)
     out = []
     for rpm in machine.rpm:
         n = int(round((machine.revolutions + 0.5) * 60.0 / rpm / machine.sample_time))

@@ -25,6 +25,7 @@ import numpy as np
 
 from . import linkage as lk
 from . import mechanism as mech
+from .checks import check_instance, check_integer, check_number
 from .params import Setup
 
 __all__ = ["G", "cam_table", "fourbar_table", "slider_crank_table", "write_table"]
@@ -38,6 +39,13 @@ def slider_crank_table(n: int = 360, crank: float = 0.05, rod: float = 0.2, mass
                        ) -> dict[str, np.ndarray]:
     """Press table: crank and rod in m, ram mass in kg, peak forming force in N over the
     last ``press_angle`` rad before bottom dead centre (theta = pi)."""
+    n = check_integer("n (samples)", n, low=16, high=10**6)
+    for name, value in (("crank (m)", crank), ("rod (m)", rod), ("mass (kg)", mass)):
+        check_number(name, value)
+    check_number("force (N)", force, allow_zero=True)
+    check_number("press_angle (rad)", press_angle, at_most=np.pi)
+    if rod <= crank:
+        raise ValueError(f"rod = {rod!r} m must be longer than crank = {crank!r} m")
     th = mech.grid(n)
     root = np.sqrt(rod**2 - (crank * np.sin(th)) ** 2)
     dx = -crank * np.sin(th) - crank**2 * np.sin(th) * np.cos(th) / root
@@ -57,6 +65,11 @@ def cam_table(n: int = 360, arm_inertia: float = 0.05, stroke: float = 1.2,
               ) -> dict[str, np.ndarray]:
     """Pick-and-place table: arm and cam inertia in kg m^2, stroke in rad, return-spring
     stiffness in N m/rad, arm bearing viscous friction in N m s/rad."""
+    n = check_integer("n (samples)", n, low=16, high=10**6)
+    for name, value in (("arm_inertia (kg m^2)", arm_inertia), ("stroke (rad)", stroke),
+                        ("stiffness (N m/rad)", stiffness), ("bearing (N m s/rad)", bearing),
+                        ("cam_inertia (kg m^2)", cam_inertia)):
+        check_number(name, value, allow_zero=True)
     th = mech.grid(n)
     beta = 2 * np.pi / 3
     psi, dpsi = np.zeros(n), np.zeros(n)
@@ -74,6 +87,8 @@ def cam_table(n: int = 360, arm_inertia: float = 0.05, stroke: float = 1.2,
 def fourbar_table(setup: Setup, n: int = 256, branch: int = 1) -> dict[str, np.ndarray]:
     """The paper's four-bar as a table over the linkage angle: ``J = J_l r^2``, ``c =
     c_l r^2``, no process torque."""
+    check_instance("setup", setup, Setup)
+    n = check_integer("n (samples)", n, low=16, high=10**6)
     th = mech.grid(n)
     r = lk.transmission_ratio(th, setup.linkage, branch)
     return {"angle": th, "inertia": setup.load.inertia * r * r, "torque": np.zeros(n),

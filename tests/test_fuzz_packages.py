@@ -21,7 +21,7 @@ from fuzzing import BAD, VALUES, Entry, call, uncovered
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ams import envelope, ocp, sweep, sweep_cli, sweep_grid, sweep_points
+from ams import envelope, ocp, sweep, sweep_cli, sweep_grid, sweep_points, sweep_table
 from ams.convex import alternation, feasible_sets, fixed_motion, path
 from ams.ocp import periodic
 from ams.params import default_setup
@@ -30,7 +30,7 @@ from ams.spring_kinds import AdaptiveSpring, NoSpring, PrototypeSpring, SineSpri
 
 MODULES = (controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run,
            alternation, feasible_sets, fixed_motion, path, sweep, sweep_grid, sweep_points,
-           sweep_cli, envelope)
+           sweep_table, sweep_cli, envelope)
 #: Public callables without an entry, and why.
 EXEMPT = {
     "rig.experiment.Case": "Table 5's on/off flags of a case (booleans; the four cases are "
@@ -295,6 +295,7 @@ TABLE: list[Entry] = [
                                     "weights": None, "jobs": 1, "root": SWEEP_ROOT,
                                     "progress": False},
           ("points", "amplitudes", "weights", "jobs", "root"), seconds=120.0),
+    Entry(envelope.neighbour_order, {"points": POINTS}),
     Entry(envelope.knee, lambda: {"sizing": small_sizing(), "within": 0.01}),
 ]
 
