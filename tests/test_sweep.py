@@ -243,3 +243,14 @@ def test_cli_ranges() -> None:
     theta = parse_values("0:2pi:4", "count")
     np.testing.assert_allclose(theta, [0, math.pi / 2, math.pi, 3 * math.pi / 2])
     assert parse_values("3.3", "count") == [3.3]
+
+
+def test_a_parallel_multistart_leaves_joblib_usable() -> None:
+    """A multistart in worker processes, then joblib in the same process (as a design
+    run or `make reproduce` does): the second must not fail on the first's executor."""
+    from joblib import Parallel, delayed
+
+    cfg = OcpConfig(rpm=600.0, revolutions=2.0, starts=2)
+    r = ocp.solve(cfg, n_jobs=2, compile=False)
+    assert np.isfinite(r.cost)
+    assert Parallel(n_jobs=2)(delayed(abs)(-i) for i in range(3)) == [0, 1, 2]

@@ -49,9 +49,12 @@ def _multistart_shared(config: OcpConfig, designs: list[np.ndarray], setup: Setu
     the GIL while IPOPT runs, so the threads do not block each other). The workers'
     start-up (process, imports, solver build) thus overlaps with this process's own
     solver build and first solves instead of adding to them."""
-    from joblib.externals.loky import get_reusable_executor
+    from joblib.executor import get_memmapping_executor
 
-    executor = get_reusable_executor(max_workers=n_jobs - 1)
+    # joblib's own reusable executor: a bare loky one (loky's get_reusable_executor)
+    # would be handed to every later joblib.Parallel of this process, which then fails
+    # on the attribute joblib adds to its executors (a sweep after a multistart)
+    executor = get_memmapping_executor(n_jobs - 1)
     todo = list(range(len(designs)))
     lock = threading.Lock()
     reports: list[dict | None] = [None] * len(designs)
