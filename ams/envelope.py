@@ -128,11 +128,13 @@ def neighbour_order(points: Sequence[OcpConfig]) -> list[int]:
 def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
                    weights: Sequence[float] | None = None, setup: Setup | None = None,
                    jobs: int = 1, root: Path = cache.RESULTS, recompute: bool = False,
-                   progress: bool = True) -> EnvelopeSizing:
+                   progress: bool = True, chains: int | None = None) -> EnvelopeSizing:
     """Tabulate the envelope's figures (see :class:`EnvelopeSizing`) over the candidate
     unit amplitudes (N m). ``points``: the operating points (their spring is replaced);
     ``weights``: of the points in the mean (default equal); the points are solved by
-    :func:`ams.sweep.run` with ``jobs`` parallel tasks and cached under ``root``, and each
+    :func:`ams.sweep.run` with ``jobs`` parallel tasks in ``chains`` warm-start chains
+    (None: one per task; ``len(points)``: every point a cold multistart) and cached
+    under ``root``, and each
     point is also solved from its own solution at the previous amplitude (with the same
     resultant, see ``_carry_over``), keeping the better: a larger A reaches every spring
     a smaller one does, so the tabulated RMS cannot rise with A by more than what the
@@ -151,8 +153,8 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
         """The sweep of every point with ``kind`` (solved in :func:`neighbour_order`)
         and its results in the order of ``points``."""
         configs = [dataclasses.replace(points[i], spring=kind, design=None) for i in walk]
-        out = sweep.run(configs, setup=setup, jobs=jobs, root=root, recompute=recompute,
-                        progress=progress)
+        out = sweep.run(configs, setup=setup, jobs=jobs, chains=chains, root=root,
+                        recompute=recompute, progress=progress)
         results: list[OcpResult | None] = [None] * len(points)
         for k, i in enumerate(walk):
             results[i] = out.results[k]

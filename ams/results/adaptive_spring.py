@@ -22,7 +22,8 @@ from ..params import ROOT
 from . import fixed_spring
 
 __all__ = [
-    "AT_LIMIT", "ENVELOPE_AMPLITUDES", "ENVELOPE_RPMS", "ENVELOPE_THETAS", "JOBS", "RPMS",
+    "AT_LIMIT", "ENVELOPE_AMPLITUDES", "ENVELOPE_CHAINS", "ENVELOPE_RPMS", "ENVELOPE_THETAS",
+    "JOBS", "RPMS",
     "SWEEP_ROOT", "THETAS", "UNIT_AMPLITUDE", "OperatingSweep", "base_config", "branch_jumps",
     "envelope_sizing", "paper_statements", "reproduce", "rpm_sweep", "scorecard_values",
     "theta_sweep",
@@ -36,7 +37,12 @@ UNIT_AMPLITUDE = 10.0
 #: The envelope: 400-600 RPM x 8 values of theta_init, and the candidate amplitudes.
 ENVELOPE_RPMS = (400.0, 500.0, 600.0)
 ENVELOPE_THETAS = tuple(float(t) for t in 2 * np.pi * np.arange(8) / 8)
-ENVELOPE_AMPLITUDES = tuple(float(a) for a in range(2, 21, 2))
+ENVELOPE_AMPLITUDES = (2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 16.0, 20.0)
+#: The envelope's points are solved each from its own multistart (one chain per point):
+#: on this coarse grid (100 RPM, 45 degrees apart) a warm start from the neighbour, with
+#: its iteration cap, cost more than a cold multistart (about 35 s against 6 s per point
+#: at A = 2 N m); the carry-over from the previous amplitude still warm-starts each point.
+ENVELOPE_CHAINS = len(ENVELOPE_RPMS) * len(ENVELOPE_THETAS)
 #: Where the sweeps keep their per-point solutions (not committed: a scratch cache).
 SWEEP_ROOT = ROOT / ".cache" / "sweeps"
 #: A peak torque above this fraction of the limit counts as held at the limit.
@@ -181,7 +187,7 @@ def envelope_sizing(recompute: bool = False, progress: bool = False
         points = [base_config(r, t) for t in ENVELOPE_THETAS for r in ENVELOPE_RPMS]
         return envelope.size_amplitude(points, ENVELOPE_AMPLITUDES, jobs=JOBS,
                                        root=SWEEP_ROOT, recompute=recompute,
-                                       progress=progress)
+                                       progress=progress, chains=ENVELOPE_CHAINS)
 
     return cache.get_or_compute(
         "adaptive_envelope", compute,
