@@ -38,7 +38,7 @@ __all__ = ["CASES", "REPAIR", "DesignRun", "fe_unit", "failures", "run_design"]
 #: The three cases of a design run.
 CASES = ("none", "sine", "adaptive")
 #: Relative RMS excess of the adaptive over the sine solution at a point above which
-#: the point is solved again from the sine solution (:func:`_from_sine`).
+#: the point is solved again from the sine solution (``_from_sine``).
 REPAIR = 0.01
 
 

@@ -120,7 +120,8 @@ def design_cost(mis: float, volume: float, budget: float) -> float:
     """``mismatch + max(0, V / V_b - 1)`` (module docstring); volumes in m^3."""
     check_number("mis (-)", mis, allow_zero=True)
     check_number("volume (m^3)", volume, allow_zero=True)
-    check_number("budget (m^3)", budget)
+    if budget != np.inf:  # inf: no budget
+        check_number("budget (m^3)", budget)
     return float(mis + max(0.0, volume / budget - 1.0))
 
 

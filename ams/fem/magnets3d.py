@@ -40,7 +40,7 @@ def segments(magnet: Magnet, length: float, n_sub: int = 8) -> list:
     """magpylib ``CylinderSegment`` pieces of ``magnet`` (height ``length``, m): its arc cut
     into ``n_sub`` pieces, each polarised (T) along the magnetisation at its centre angle."""
     check_instance("magnet", magnet, Magnet)
-    check_number("length (m)", length, at_most=10.0)
+    check_number("axial length (m)", length, at_most=10.0)
     n_sub = check_integer("n_sub", n_sub, low=1, high=1000)
     import magpylib as magpy
 
@@ -107,7 +107,7 @@ def torque_3d(geometry: SpringGeometry, angles: np.ndarray, length: float, n_sub
     piece and face direction, ``4 n_z`` along the height (denser near the end faces)."""
     check_instance("geometry", geometry, SpringGeometry)
     angles = check_vector("angles (rad)", angles)
-    check_number("length (m)", length, at_most=10.0)
+    check_number("axial length (m)", length, at_most=10.0)
     for name, value in (("n_sub", n_sub), ("n_q", n_q), ("n_z", n_z)):
         check_integer(name, value, low=1, high=100)
     import magpylib as magpy
@@ -178,7 +178,7 @@ def end_effect(geometry: SpringGeometry, length: float, angles: np.ndarray,
     """The end-effect factor of ``geometry`` at axial ``length`` (m), over rotor ``angles``
     (rad), with the long-spring check at ``long_factor * length`` (first angle only)."""
     check_instance("geometry", geometry, SpringGeometry)
-    check_number("length (m)", length, at_most=10.0)
+    check_number("axial length (m)", length, at_most=10.0)
     angles = check_vector("angles (rad)", angles)
     check_number("long_factor (-)", long_factor, at_most=1e4)
     n_sub = check_integer("n_sub", n_sub, low=1, high=1000)
