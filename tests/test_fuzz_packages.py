@@ -270,7 +270,8 @@ TABLE: list[Entry] = [
     Entry(sweep.run, {"configs": POINTS[:1], "jobs": 1, "chains": None, "guard": False,
                       "guard_rounds": 1, "recompute": False, "root": SWEEP_ROOT,
                       "progress": False},
-          ("configs", "jobs", "chains", "guard", "guard_rounds", "root"), seconds=60.0),
+          # root is not fuzzed: any string is a valid folder, and the sweep writes there
+          ("configs", "jobs", "chains", "guard", "guard_rounds"), seconds=60.0),
     Entry(sweep_points.PointStore, {"setup": default_setup(), "root": SWEEP_ROOT},
           ("setup", "root")),
     Entry(sweep_points.solve_point, {"config": POINT, "prev": None, "setup": default_setup(),
@@ -294,7 +295,7 @@ TABLE: list[Entry] = [
     Entry(envelope.size_amplitude, {"points": [ENVELOPE_POINT], "amplitudes": (4.0, 6.0),
                                     "weights": None, "jobs": 1, "root": SWEEP_ROOT,
                                     "progress": False},
-          ("points", "amplitudes", "weights", "jobs", "root"), seconds=120.0),
+          ("points", "amplitudes", "weights", "jobs"), seconds=120.0),
     Entry(envelope.neighbour_order, {"points": POINTS}),
     Entry(envelope.knee, lambda: {"sizing": small_sizing(), "within": 0.01}),
 ]
