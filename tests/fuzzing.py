@@ -22,9 +22,12 @@ from types import ModuleType
 from typing import Any
 
 import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-__all__ = ["BAD", "HUGE", "VALUES", "Entry", "call", "entry_id", "uncovered"]
+__all__ = ["BAD", "HUGE", "VALUES", "Entry", "call", "entry_id", "entry_id_of", "table_tests",
+           "uncovered"]
 
 #: The values every numeric argument meets, besides random ones.
 BAD = (np.nan, np.inf, -np.inf, -1.0, -1e15, 0.0, 1e15, 0, -3, 2.5, "x", None, True, [], ())
@@ -64,6 +67,11 @@ class Entry:
 @functools.cache
 def _built(factory: Callable[[], dict[str, Any]]) -> dict[str, Any]:
     return factory()
+
+
+def entry_id_of(entry: Entry) -> str:
+    """The test id of an entry (:attr:`Entry.id`)."""
+    return entry.id
 
 
 def entry_id(fn: Callable) -> str:
@@ -169,3 +177,31 @@ def uncovered(modules: tuple[ModuleType, ...], table: list[Entry],
                     getattr(obj, "__module__", None) == module.__name__:
                 public.add(entry_id(obj))
     return sorted(public - covered - set(exempt))
+
+
+def table_tests(table: list[Entry], modules: tuple[ModuleType, ...], exempt: dict[str, str],
+                examples: int = 10, ids: Callable[[Entry], str] = entry_id_of) -> tuple:
+    """The three tests of a fuzz table, to assign to ``test_*`` names in its module: every
+    bad value at every argument, ``examples`` random values per entry, and that every
+    public callable of ``modules`` has an entry (or a reason in ``exempt``)."""
+    @pytest.mark.parametrize("entry", table, ids=ids)
+    def bad_values(entry: Entry) -> None:
+        call(entry, None, None)
+        for target in entry.targets():
+            for value in BAD:
+                call(entry, target, value)
+
+    @pytest.mark.parametrize("entry", [e for e in table if e.targets()], ids=ids)
+    @settings(max_examples=examples, deadline=None, derandomize=True,
+              suppress_health_check=[HealthCheck.too_slow,
+                                     HealthCheck.function_scoped_fixture])
+    @given(data=st.data())
+    def random_values(entry: Entry, data: st.DataObject) -> None:
+        target = data.draw(st.sampled_from(entry.targets()))
+        call(entry, target, data.draw(VALUES))
+
+    def complete() -> None:
+        missing = uncovered(modules, table, exempt)
+        assert not missing, f"public functions without a fuzz entry: {missing}"
+
+    return bad_values, random_values, complete

@@ -17,9 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
-from fuzzing import BAD, VALUES, Entry, call, uncovered  # noqa: E402
-from hypothesis import HealthCheck, given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
+from fuzzing import Entry, table_tests  # noqa: E402
 
 from ams.fem import (  # noqa: E402
     assemble,
@@ -265,23 +263,5 @@ def close_figures():
     plt.close("all")
 
 
-@pytest.mark.parametrize("entry", TABLE, ids=lambda e: e.id)
-def test_bad_values_at_every_argument(entry: Entry):
-    call(entry, None, None)
-    for target in entry.targets():
-        for value in BAD:
-            call(entry, target, value)
-
-
-@pytest.mark.parametrize("entry", [e for e in TABLE if e.targets()], ids=lambda e: e.id)
-@settings(max_examples=10, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow])
-@given(data=st.data())
-def test_random_values_at_every_argument(entry: Entry, data):
-    target = data.draw(st.sampled_from(entry.targets()))
-    call(entry, target, data.draw(VALUES))
-
-
-def test_every_public_function_has_an_entry():
-    missing = uncovered(MODULES, TABLE, EXEMPT)
-    assert not missing, f"public functions without a fuzz entry: {missing}"
+test_bad_values_at_every_argument, test_random_values_at_every_argument, \
+    test_every_public_function_has_an_entry = table_tests(TABLE, MODULES, EXEMPT, 10)

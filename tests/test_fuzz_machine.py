@@ -9,10 +9,7 @@ from __future__ import annotations
 from functools import cache
 
 import numpy as np
-import pytest
-from fuzzing import BAD, VALUES, Entry, call, uncovered
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
+from fuzzing import Entry, table_tests, uncovered
 
 from ams import design_cli, design_report, design_run, machine, machine_examples, mechanism
 from ams.params import default_setup
@@ -79,26 +76,8 @@ TABLE: list[Entry] = [
 ]
 
 
-@pytest.mark.parametrize("entry", TABLE, ids=lambda e: e.id)
-def test_bad_values_at_every_argument(entry: Entry):
-    call(entry, None, None)
-    for target in entry.targets():
-        for value in BAD:
-            call(entry, target, value)
-
-
-@pytest.mark.parametrize("entry", [e for e in TABLE if e.targets()], ids=lambda e: e.id)
-@settings(max_examples=10, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow])
-@given(data=st.data())
-def test_random_values_at_every_argument(entry: Entry, data):
-    target = data.draw(st.sampled_from(entry.targets()))
-    call(entry, target, data.draw(VALUES))
-
-
-def test_every_public_function_has_an_entry():
-    missing = uncovered(MODULES, TABLE, EXEMPT)
-    assert not missing, f"public functions without a fuzz entry: {missing}"
+test_bad_values_at_every_argument, test_random_values_at_every_argument, \
+    test_every_public_function_has_an_entry = table_tests(TABLE, MODULES, EXEMPT, 10)
 
 
 def test_every_module_of_ams_is_fuzzed():
