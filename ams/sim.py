@@ -43,7 +43,7 @@ __all__ = ["MAX_SUBSTEPS", "METHODS", "CompiledStep", "SimResult", "compiled_ste
 METHODS = ("rk4",)
 #: Most RK4 substeps per sample (the one-sample map is unrolled; beyond this, use a
 #: shorter sample time).
-MAX_SUBSTEPS = 1024
+MAX_SUBSTEPS = 64
 
 #: The cached one-sample maps, keyed by (id(rhs), Ts, substeps, method, compiled);
 #: each entry keeps its rhs alive so that the id cannot be reused.

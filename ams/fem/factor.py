@@ -141,6 +141,9 @@ def factorise(cache: FactorCache, mesh: PolarMesh, dof: np.ndarray, n_dof: int, 
     if dof.dtype.kind not in "iu" or dof.shape != (mesh.xy.shape[0],):
         raise ValueError(f"dof must map the mesh's {mesh.xy.shape[0]} nodes to integers, got "
                          f"{dof.dtype} of shape {dof.shape}")
+    if dof.size and int(dof.max()) + 1 != n_dof:
+        raise ValueError(f"n_dof = {n_dof} does not match dof, whose free dofs are numbered "
+                         f"0 to {int(dof.max())}")
     k = check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     ke = check_finite(ke, "ke (m/H)")
     if ke.shape != (mesh.tri.shape[0], 3, 3):

@@ -16,7 +16,14 @@ import numpy as np
 
 from ..checks import check_instance, check_integer, check_number, check_vector
 from ..drivetrain import DrivetrainConfig
-from ..ocp import OcpConfig, OcpResult, SpeedBounds, config_from_dict, speed_bounds
+from ..ocp import (
+    MAX_INTERVALS,
+    OcpConfig,
+    OcpResult,
+    SpeedBounds,
+    config_from_dict,
+    speed_bounds,
+)
 from ..spring_kinds import NoSpring, PrototypeSpring
 
 __all__ = ["EXPERIMENT_REVOLUTIONS", "EXPERIMENT_THETA_INIT", "EXPERIMENT_TORQUE_LIMIT",
@@ -64,6 +71,9 @@ def speed_bounds_on_grid(config: OcpConfig, factor: int) -> tuple[np.ndarray, np
     ``factor N + 1`` instants."""
     check_instance("config", config, OcpConfig)
     factor = check_integer("factor", factor, low=1, high=10**4)
+    if config.n * factor > MAX_INTERVALS:
+        raise ValueError(f"factor = {factor} makes a grid of {config.n * factor} intervals "
+                         f"(N = {config.n}), more than {MAX_INTERVALS}")
     fine = OcpConfig(rpm=config.rpm, theta_init=config.theta_init, spring=config.spring,
                      design=config.design, revolutions=config.revolutions,
                      sample_time=config.sample_time / factor, intervals=config.n * factor,

@@ -51,10 +51,10 @@ MAX_TORQUE = 1e4
 def check_speeds(name: str, value: object, limit: float = MAX_SPEED) -> np.ndarray:
     """``value`` as a finite vector within +-``limit`` (default: speeds in rad/s within
     +-:data:`MAX_SPEED`; pass :data:`MAX_TORQUE` for torques in N m)."""
-    check_number("limit", limit)
+    check_number("limit", limit, positive=True)
     w = check_vector(name, value)
     if np.max(np.abs(w)) > limit:
-        raise ValueError(f"{name} must stay within +-{limit:g}, got a largest "
+        raise ValueError(f"{name} must stay within +-limit = {limit:g}, got a largest "
                          f"|value| of {np.max(np.abs(w)):.3g}")
     return w
 
@@ -145,8 +145,9 @@ def run_rig(reference: np.ndarray, feedforward: np.ndarray, design: tuple[float,
     h_max = plant.max_substep(m, float(np.max(np.abs(ref))) * 1.2 + 1.0, s)
     if ts / st.substeps > h_max:
         raise ValueError(f"rate = {st.rate} Hz with {st.substeps} substeps gives an RK4 step of "
-                         f"{ts / st.substeps:.3g} s; the plant needs <= {h_max:.3g} s: raise "
-                         "the rate or the substeps")
+                         f"{ts / st.substeps:.3g} s; at the reference's largest speed "
+                         f"({np.max(np.abs(ref)):.3g} rad/s) the plant needs <= {h_max:.3g} s: "
+                         "lower the reference or raise the rate or the substeps")
     gains = st.gains if feedback else PIGains(0.0, 0.0, st.gains.tracking_time)
     ctrl = SpeedController(gains, ref, ff, ts, st.torque_limit, Encoder(st.cpr), st.cutoff)
     enc = ctrl.estimator.encoder
