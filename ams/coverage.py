@@ -75,7 +75,7 @@ COVERAGE: tuple[tuple[str, str, str, str, str, str], ...] = (
     ("13-62 %", "RMS reduction of the adaptive spring over θ_init (Sec. 3.4)", "adaptive_spring", "fig-paper-9", "partly", "see the scorecard rows adaptive.*"),
     ("95.9 %", "match of the designed unit (Sec. 4.1)", "component_design", "fig-design-torque", "reproduced", "ours with a magnet-volume budget (Eq. 6) the paper does not state"),
     ("47 % / 64 %", "energy and peak saving on the rig (Sec. 5)", "rig", "fig-rig-14", "partly", "simulated rig; see the experiment.* rows"),
-    ("(beyond the paper)", "one adaptive spring sized for an envelope", "", "", "not yet", "ams.envelope; the table waits for bounded solves"),
+    ("(beyond the paper)", "one adaptive spring sized for an envelope", "adaptive_spring", "fig-envelope", "reproduced", ""),
     ("(beyond the paper)", "iterative learning control on the rig", "rig", "fig-rig-ilc", "reproduced", ""),
     ("(beyond the paper)", "convex sizing and a certified bound", "convex", "fig-convex-budget", "reproduced", ""),
 )

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from joblib import Parallel, delayed
 
 from . import cache, ocp, springs, sweep
 from .checks import check_instance, check_number, check_sequence, check_vector
@@ -134,10 +135,10 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
     ``weights``: of the points in the mean (default equal); the points are solved by
     :func:`ams.sweep.run` with ``jobs`` parallel tasks in ``chains`` warm-start chains
     (None: one per task; ``len(points)``: every point a cold multistart) and cached
-    under ``root``, and each
-    point is also solved from its own solution at the previous amplitude (with the same
-    resultant, see ``_carry_over``), keeping the better: a larger A reaches every spring
-    a smaller one does, so the tabulated RMS cannot rise with A by more than what the
+    under ``root``, and each point is also solved from its own solution at the previous
+    amplitude (with the same resultant, see ``_carry_over``; ``jobs`` joblib tasks),
+    keeping the better: a larger A reaches every spring a smaller one does, so the
+    tabulated RMS cannot rise with A by more than what the
     larger rotor inertia costs."""
     check_sequence("points", points, OcpConfig)
     amps = check_vector("amplitudes (N m)", amplitudes, min_size=2)
@@ -168,8 +169,9 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
         kind = adaptive_spring(a, order)
         out, kept = run(kind)
         solves += out.solved
-        for i, prev in enumerate(previous):
-            carried = _carry_over(points[i], kind, prev, setup)
+        carries = Parallel(n_jobs=jobs)(delayed(_carry_over)(points[i], kind, prev, setup)
+                                        for i, prev in enumerate(previous))
+        for i, carried in enumerate(carries):
             solves += carried is not None
             if carried is not None and (kept[i] is None or carried.cost < kept[i].cost):
                 kept[i] = carried

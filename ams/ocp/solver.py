@@ -40,8 +40,12 @@ UPGRADE_AFTER = 3.0
 #: IPOPT's settings. The multipliers of the parameters are not computed (no
 #: ``nlp_grad``): the per-horizon library has no derivatives of f and g, and no
 #: result uses them. MUMPS orders the KKT matrix by QAMD (pivot order 6), which
-#: factors it about 15 % faster than its automatic choice here; the optima agree to
-#: rounding (costs to 1e-13 relative, the same iterations).
+#: factors it about 15 % faster than its automatic choice here, and does not permute
+#: or scale it first (``mumps_permuting_scaling`` 0 instead of 7): on a poor start
+#: (far from feasible, large Hessian regularisation) the permutation made each
+#: iteration 10-100 times slower, e.g. 145 iterations in 29 s where 181 take 3.4 s
+#: (adaptive spring, A = 4 N m, 600 RPM, theta_init = pi/4), and starts of the
+#: envelope sizing ran for many minutes; on the usual starts it changes nothing.
 IPOPT_OPTIONS = {
     "ipopt.print_level": 0,
     "calc_lam_p": False,
@@ -52,6 +56,7 @@ IPOPT_OPTIONS = {
     "ipopt.max_iter": 1000,
     "ipopt.linear_solver": "mumps",
     "ipopt.mumps_pivot_order": 6,
+    "ipopt.mumps_permuting_scaling": 0,
     "print_time": False,
 }
 

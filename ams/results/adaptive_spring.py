@@ -34,18 +34,15 @@ RPMS = tuple(float(r) for r in range(300, 601, 25))
 THETAS = tuple(float(t) for t in 2 * np.pi * np.arange(64) / 64)
 #: Each unit's amplitude in N m (Sec. 3.4).
 UNIT_AMPLITUDE = 10.0
-#: The envelope: 600 RPM x 8 values of theta_init, and the candidate amplitudes. Not
-#: tabulated in this version: single solves of it stalled for 3 to 15 minutes (e.g. at
-#: A = 4 N m, 600 RPM, theta_init = pi), more than the chapter's other results together.
-ENVELOPE_RPMS = (600.0,)
+#: The envelope: 400-600 RPM x 8 values of theta_init, and the candidate amplitudes.
+ENVELOPE_RPMS = (400.0, 500.0, 600.0)
 ENVELOPE_THETAS = tuple(float(t) for t in 2 * np.pi * np.arange(8) / 8)
-ENVELOPE_AMPLITUDES = (4.0, 8.0, 10.0, 16.0)
+ENVELOPE_AMPLITUDES = (2.0, 4.0, 6.0, 8.0, 10.0, 16.0)
 #: The envelope's points are solved each from its own multistart (one chain per point):
-#: on this coarse grid (100 RPM, 45 degrees apart) a warm start from the neighbour, with
-#: its iteration cap, cost more than a cold multistart (about 35 s against 6 s per point
-#: at A = 2 N m); the carry-over from the previous amplitude still warm-starts each point.
-#: A = 2 N m is left out: some of its points took minutes even cold (five starts at
-#: IPOPT's iteration limit), more than the rest of the table together.
+#: on this coarse grid (100 RPM, 45 degrees apart) warm starts from the neighbour saved
+#: about a third of the time at 600 RPM but settled on a worse optimum at one point
+#: (A = 4 N m: mean RMS 0.4 % higher); the carry-over from the previous amplitude still
+#: warm-starts each point.
 ENVELOPE_CHAINS = len(ENVELOPE_RPMS) * len(ENVELOPE_THETAS)
 #: Where the sweeps keep their per-point solutions (not committed: a scratch cache).
 SWEEP_ROOT = ROOT / ".cache" / "sweeps"
@@ -186,7 +183,7 @@ def theta_sweep(recompute: bool = False, progress: bool = False) -> OperatingSwe
 
 def envelope_sizing(recompute: bool = False, progress: bool = False
                     ) -> envelope.EnvelopeSizing:
-    """The unit amplitude sized for 600 RPM x 8 theta_init (equal weights)."""
+    """The unit amplitude sized for 400-600 RPM x 8 theta_init (equal weights)."""
     def compute() -> envelope.EnvelopeSizing:
         points = [base_config(r, t) for t in ENVELOPE_THETAS for r in ENVELOPE_RPMS]
         return envelope.size_amplitude(points, ENVELOPE_AMPLITUDES, jobs=JOBS,
@@ -232,12 +229,12 @@ def paper_statements() -> dict[str, float]:
 
 
 def scorecard_values(recompute: bool = False) -> dict[str, float]:
-    """Our values for the ``adaptive.*`` rows. (The ``envelope.*`` rows wait for a
-    tabulated envelope: :func:`envelope_sizing` is not part of this chapter's results in
-    this version, see :data:`ENVELOPE_CHAINS`.)"""
+    """Our values for the ``adaptive.*`` and ``envelope.*`` rows."""
     th = theta_sweep(recompute)
     th_limit = base_config().torque_limit
     st = paper_statements()
+    env = envelope_sizing(recompute)
+    at10 = int(np.argmin(np.abs(env.amplitudes - UNIT_AMPLITUDE)))
     return {
         "adaptive.rms_reduction_min": float(np.nanmin(th.rms_reduction)),
         "adaptive.rms_reduction_max": float(np.nanmax(th.rms_reduction)),
@@ -254,10 +251,15 @@ def scorecard_values(recompute: bool = False) -> dict[str, float]:
         "adaptive.energy_reduction_drop_with_speed": st["energy_reduction_drop_with_speed"],
         "adaptive.guard_gain_max": 100 * float(max(np.nanmax(th.guard_gain),
                                                    np.nanmax(rpm_sweep().guard_gain))),
+        "envelope.knee_amplitude": envelope.knee(env),
+        "envelope.mean_rms_ratio_at_10": float(env.mean_rms[at10]
+                                               / np.sum(env.weights * env.rms_none)),
+        "envelope.all_better_at_10": float(env.all_better[at10]),
     }
 
 
 def reproduce() -> None:
-    """Recompute the chapter's results (sweeps and guard passes) from scratch."""
+    """Recompute the chapter's results (sweeps, guard passes, envelope) from scratch."""
     rpm_sweep(recompute=True, progress=True)
     theta_sweep(recompute=True, progress=True)
+    envelope_sizing(recompute=True, progress=True)
