@@ -46,6 +46,13 @@ UPGRADE_AFTER = 3.0
 #: iteration 10-100 times slower, e.g. 145 iterations in 29 s where 181 take 3.4 s
 #: (adaptive spring, A = 4 N m, 600 RPM, theta_init = pi/4), and starts of the
 #: envelope sizing ran for many minutes; on the usual starts it changes nothing.
+#: IPOPT trusts MUMPS' solution of each step's linear system (``fast_step_computation``:
+#: no residual check, no iterative refinement): the same iterates and optima, about
+#: 10 % less time per solve at 600 RPM and 20 % on the envelope's slowest starts.
+#: Tried and not kept: MUMPS without scaling or with scaling 1 or 4 (with it, 7 to 14
+#: of the envelope's 25 slowest starts ran into a 6 s limit where they took 1-3 s),
+#: no NLP scaling and no second-order corrections (faster on some starts, slower on
+#: others: the envelope as a whole no faster), SPRAL (twice as slow as MUMPS here).
 IPOPT_OPTIONS = {
     "ipopt.print_level": 0,
     "calc_lam_p": False,
@@ -57,6 +64,7 @@ IPOPT_OPTIONS = {
     "ipopt.linear_solver": "mumps",
     "ipopt.mumps_pivot_order": 6,
     "ipopt.mumps_permuting_scaling": 0,
+    "ipopt.fast_step_computation": "yes",
     "print_time": False,
 }
 
