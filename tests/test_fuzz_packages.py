@@ -194,6 +194,7 @@ TABLE: list[Entry] = [
     Entry(model_link.experiment_ocp_config, {"rpm": 600.0, "design": (0.1, 0.7), "starts": 5},
           names={"design": ("design",)}),
     Entry(model_link.linkage_config, {"theta_init": 3.3}),
+    Entry(model_link.nearest_setting, {"design": (0.25, 2.57), "start": (-0.79, 0.79)}),
     Entry(model_link.result_config, lambda: {"result": small_pair()[1]}),
     Entry(model_link.speed_bounds_on_grid,
           lambda: {"config": model_link.result_config(small_pair()[1]), "factor": 2}),

@@ -103,7 +103,7 @@ def _compute_study(settings: RigSettings, progress: bool) -> ExperimentStudy:
         arrays["violation_share"][i, j], arrays["violation_max"][i, j] = share, worst
         arrays["saturation"][i, j] = r.saturation_fraction
         balance = max(balance, r.balance_error)
-        phases[j] = ams.design
+        phases[j] = model_link.nearest_setting(ams.design)
         duration[j] = r.time[-1]
         for row, o in enumerate((minimal, ams)):
             pred["rms"][row, j], pred["peak"][row, j] = o.rms, o.peak
@@ -306,7 +306,7 @@ def preset_manoeuvre(duration: float, recompute: bool = False) -> preset.PresetR
     """The simulated pre-setting manoeuvre from the minimal setting to the OCP + AMS
     angles at 500 RPM, of total ``duration`` s (cached)."""
     _, ams = ocp_pair(PRESET_RPM)
-    target = tuple(float(x) for x in ams.design)
+    target = model_link.nearest_setting(ams.design)
     settings = preset.PresetManoeuvre(duration=duration)
     return cache.get_or_compute(
         "rig_preset", lambda: preset.simulate_preset(model_link.MINIMAL_SETTING, target, settings),

@@ -26,7 +26,7 @@ from ..checks import check_finite, check_instance
 from ..ocp import OcpResult
 from ..params import Setup
 from .cycle import DriveCycle
-from .model_link import MINIMAL_SETTING, result_config, speed_bounds_on_grid
+from .model_link import MINIMAL_SETTING, nearest_setting, result_config, speed_bounds_on_grid
 from .run import RigRun, RigSettings, run_rig
 
 __all__ = ["CASES", "EXPERIMENT_RPMS", "Case", "CaseInputs", "case_inputs", "reductions",
@@ -88,7 +88,7 @@ def case_inputs(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult,
     ref = (np.interp(t, source.time, source.omega) if case.optimised_reference
            else cycle.linear_reference(t))
     ff = np.repeat(source.torque, factor) if case.feedforward else np.zeros(n)
-    design = tuple(float(d) for d in ocp_ams.design) if case.optimised_angles else MINIMAL_SETTING
+    design = nearest_setting(ocp_ams.design) if case.optimised_angles else MINIMAL_SETTING
     lb, ub = speed_bounds_on_grid(cfg, factor)
     return CaseInputs(ref, ff, design, lb, ub)
 

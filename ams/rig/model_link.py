@@ -25,9 +25,11 @@ from ..ocp import (
     speed_bounds,
 )
 from ..spring_kinds import NoSpring, PrototypeSpring
+from ..springs import PROTOTYPE_NPP
 
 __all__ = ["EXPERIMENT_REVOLUTIONS", "EXPERIMENT_THETA_INIT", "EXPERIMENT_TORQUE_LIMIT",
            "MINIMAL_SETTING", "OCP_SAMPLE_TIME", "experiment_ocp_config", "linkage_config",
+           "nearest_setting",
            "result_config", "speed_bounds_on_grid"]
 
 #: Sec. 5.1: eight rotations, 28.7 N m, theta_linkage(0) = pi rad.
@@ -39,6 +41,25 @@ EXPERIMENT_THETA_INIT = float(np.pi)
 MINIMAL_SETTING = (-np.pi / 4, np.pi / 4)
 #: Sample time of the experiment's OCPs (the paper's Ts of Sec. 3.3), s.
 OCP_SAMPLE_TIME = 1.0 / 2000.0
+
+
+def nearest_setting(design: object, start: object = MINIMAL_SETTING) -> tuple[float, float]:
+    """The prototype's unit angles (rad) equivalent to ``design`` that lie nearest to
+    ``start`` (the least total travel of the units from it). Each unit's torque (Eq. 13,
+    orders Npp and 2 Npp) repeats when its angle moves by 2 pi / Npp, and the two units
+    are alike, so they may be swapped: the OCP may return any of these equal designs,
+    and the rig is set to this one of them."""
+    d = check_vector("design (rad)", design, size=2)
+    s = check_vector("start (rad)", start, size=2)
+    period = 2 * np.pi / PROTOTYPE_NPP
+    best: tuple[float, tuple[float, float]] | None = None
+    for pair in (d, d[::-1]):
+        moved = pair + period * np.round((s - pair) / period)
+        travel = float(np.sum(np.abs(moved - s)))
+        if best is None or travel < best[0] - 1e-12:
+            best = (travel, (float(moved[0]), float(moved[1])))
+    assert best is not None
+    return best[1]
 
 
 def linkage_config(theta_init: float = EXPERIMENT_THETA_INIT) -> DrivetrainConfig:
