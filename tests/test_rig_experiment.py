@@ -8,7 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from ams import ocp
+from ams import ocp, springs
 from ams.results import rig as results
 from ams.results import rig_ilc
 from ams.rig import experiment, ilc, model_link, preset
@@ -43,8 +43,13 @@ def test_case_inputs_follow_table5(small_pair) -> None:
         inp = experiment.case_inputs(case, minimal, ams, st)
         assert inp.reference.size == 2 * minimal.torque.size
         assert np.any(inp.feedforward != 0) == case.feedforward
-        expected = tuple(ams.design) if case.optimised_angles else model_link.MINIMAL_SETTING
+        expected = (model_link.nearest_setting(ams.design) if case.optimised_angles
+                    else model_link.MINIMAL_SETTING)
         np.testing.assert_allclose(inp.design, expected)
+        if case.optimised_angles:  # the co-design's spring, whichever equal design it is
+            th = np.linspace(0, 2 * np.pi, 91)
+            np.testing.assert_allclose(springs.prototype_torque(th, *inp.design),
+                                       springs.prototype_torque(th, *ams.design), atol=1e-9)
         if not case.optimised_reference:  # linear segments: piecewise linear, max = mean speed
             assert np.max(inp.reference) == pytest.approx(minimal.omega_ub.max() / 1.1)
     with pytest.raises(ValueError, match="multiple"):
