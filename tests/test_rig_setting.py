@@ -17,7 +17,7 @@ def test_same_torque_and_least_travel(design):
     np.testing.assert_allclose(springs.prototype_torque(THETA, *got),
                                springs.prototype_torque(THETA, *design), atol=1e-9)
     # no equivalent setting (shifts by whole periods, swapped or not) travels less
-    period = np.pi / springs.PROTOTYPE_NPP * 2
+    period = 2 * np.pi / springs.PROTOTYPE_NPP
     travel = np.sum(np.abs(np.subtract(got, MINIMAL_SETTING)))
     for pair in (design, design[::-1]):
         for k1 in range(-3, 4):

@@ -47,7 +47,8 @@ UPGRADE_AFTER = 3.0
 #: (adaptive spring, A = 4 N m, 600 RPM, theta_init = pi/4), and starts of the
 #: envelope sizing ran for many minutes; on the usual starts it changes nothing.
 #: IPOPT trusts MUMPS' solution of each step's linear system (``fast_step_computation``:
-#: no residual check, no iterative refinement): the same iterates and optima, about
+#: no residual check, no iterative refinement): on the usual starts the same iterates
+#: and optima, on poor ones other iterates (the envelope's optima unchanged); about
 #: 10 % less time per solve at 600 RPM and 20 % on the envelope's slowest starts.
 #: Tried and not kept: MUMPS without scaling or with scaling 1 or 4 (with it, 7 to 14
 #: of the envelope's 25 slowest starts ran into a 6 s limit where they took 1-3 s),

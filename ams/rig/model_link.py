@@ -52,14 +52,9 @@ def nearest_setting(design: object, start: object = MINIMAL_SETTING) -> tuple[fl
     d = check_vector("design (rad)", design, size=2)
     s = check_vector("start (rad)", start, size=2)
     period = 2 * np.pi / PROTOTYPE_NPP
-    best: tuple[float, tuple[float, float]] | None = None
-    for pair in (d, d[::-1]):
-        moved = pair + period * np.round((s - pair) / period)
-        travel = float(np.sum(np.abs(moved - s)))
-        if best is None or travel < best[0] - 1e-12:
-            best = (travel, (float(moved[0]), float(moved[1])))
-    assert best is not None
-    return best[1]
+    moved = min((pair + period * np.round((s - pair) / period) for pair in (d, d[::-1])),
+                key=lambda m: float(np.sum(np.abs(m - s))))
+    return float(moved[0]), float(moved[1])
 
 
 def linkage_config(theta_init: float = EXPERIMENT_THETA_INIT) -> DrivetrainConfig:

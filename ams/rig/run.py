@@ -51,7 +51,7 @@ MAX_TORQUE = 1e4
 def check_speeds(name: str, value: object, limit: float = MAX_SPEED) -> np.ndarray:
     """``value`` as a finite vector within +-``limit`` (default: speeds in rad/s within
     +-:data:`MAX_SPEED`; pass :data:`MAX_TORQUE` for torques in N m)."""
-    check_number("limit", limit, positive=True)
+    check_number("limit", limit)
     w = check_vector(name, value)
     if np.max(np.abs(w)) > limit:
         raise ValueError(f"{name} must stay within +-limit = {limit:g}, got a largest "
