@@ -3,12 +3,27 @@ shared by every operating point (Sec. 3.4 picks A = 10 N m by hand).
 
 Every point of the envelope (an rpm and a theta_init) gets its own unit angles and
 motor torques; only A is shared. We search A from the outside: for each candidate
-A the points are solved as the co-design OCP of Eq. 7-9 with the adaptive spring
-of Eq. 4 at that A (unit phases free, rotor inertia of two units by Eq. 6), through
-the sweep engine (warm starts, per-point cache, parallel). The outer problem is one
-dimensional and cheap to tabulate, each inner problem is exactly the paper's OCP,
-and a point that fails stays a failed point instead of blocking a coupled NLP of
-all points (which a multi-scenario NLP over 32 horizons of 2100 samples would be).
+A each point is solved as the co-design OCP of Eq. 7-9 with the adaptive spring of
+Eq. 4 at that A (unit phases free, rotor inertia of two units by Eq. 6). The outer
+problem is one dimensional and cheap to tabulate, each inner problem is exactly the
+paper's OCP, and a point that fails stays a failed point instead of blocking a
+coupled NLP of all points (which a multi-scenario NLP over 24 horizons of 2100-3150
+samples would be).
+
+Each point climbs the ladder of candidate amplitudes (:func:`climb`): at the
+smallest A its multistart's starts are solved one by one (``ams.ocp.solve_starts``);
+at each next A every start's solution is carried on with its unit angles, and the
+best solution so far with the unit angles turned so that the larger units give the
+same resultant (Eq. 4 inverse, :func:`carry_over`), a spring torque the larger A can
+always reach, so the tabulated RMS cannot rise with A by more than what the larger
+rotor inertia costs; a path that fails restarts cold from its start design. A
+carried-on start takes a third to a half of the iterations of a cold one. On the
+adaptive-spring chapter's envelope (24 points x 6 amplitudes) the ladder gives the
+same optimum as a cold multistart at every amplitude at all 144 entries; on small
+cases it has missed one that only a cold start found (by up to 0.35 %):
+``method="multistart"`` runs the cold multistart at every amplitude instead. Each
+point's ladder is one joblib task, cached under ``envelope_ladder``; the points
+without spring go through :func:`ams.sweep.run`.
 
 Figures of the envelope for each A: the weighted mean and the worst-case RMS motor
 torque (N m), the worst ratio to the point's no-spring RMS, whether every point is
@@ -20,20 +35,25 @@ energy and rotor inertia of the two units (Eq. 6) as the magnet cost.
 from __future__ import annotations
 
 import dataclasses
+import sys
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from joblib import Parallel, delayed
+from tqdm import tqdm
 
 from . import cache, ocp, springs, sweep
-from .checks import check_instance, check_number, check_sequence, check_vector
+from .checks import check_bool, check_instance, check_number, check_sequence, check_vector
 from .ocp import OcpConfig, OcpResult
-from .params import Setup
+from .params import Setup, setup_or_default
 from .spring_kinds import AdaptiveSpring, NoSpring
+from .sweep_points import MODEL_CODE, PointStore
 
-__all__ = ["EnvelopeSizing", "adaptive_spring", "knee", "neighbour_order", "size_amplitude"]
+__all__ = ["METHODS", "AmplitudeLadder", "EnvelopeSizing", "adaptive_spring", "carry_over",
+           "climb", "knee", "size_amplitude"]
 
 
 def adaptive_spring(unit_amplitude: float, order: int = 2) -> AdaptiveSpring:
@@ -91,17 +111,27 @@ def _check_points(points: Sequence[OcpConfig], amplitudes: np.ndarray,
                          f"sum, got {weights!r}")
 
 
-def _carry_over(point: OcpConfig, kind: AdaptiveSpring, prev: OcpResult | None,
-                setup: Setup | None) -> OcpResult | None:
+#: How :func:`climb` finds each point's solution at each amplitude after the first.
+METHODS = ("ladder", "multistart")
+
+
+def carry_over(point: OcpConfig, kind: AdaptiveSpring, prev: OcpResult,
+               setup: Setup | None = None, keep: bool = True) -> OcpResult | None:
     """Solve ``point`` with the spring ``kind`` warm-started from ``prev``, a solution
-    with a smaller unit amplitude, with the unit angles turned so that the larger
-    units give the same resultant (Eq. 4 inverse): that spring torque stays reachable,
-    so this start can only help. None if there is no ``prev`` or the solve fails."""
-    if prev is None:
-        return None
-    c = min(float(prev.amplitude), 2 * kind.unit_amplitude)
-    design = np.array(springs.adaptive_phases(c, float(prev.phase), kind.unit_amplitude,
-                                              kind.order))
+    with a smaller (or equal) unit amplitude. ``keep``: with the unit angles turned so
+    that the units of ``kind`` give the same resultant (Eq. 4 inverse; capped at 2A):
+    that spring torque stays reachable, so this start can only help; else with
+    ``prev``'s unit angles (the resultant grows with the units). None if the solve
+    fails."""
+    check_instance("point", point, OcpConfig)
+    check_instance("kind", kind, AdaptiveSpring)
+    check_instance("prev", prev, OcpResult)
+    check_bool("keep", keep)
+    design = np.asarray(prev.design, float)
+    if keep:
+        c = min(float(prev.amplitude), 2 * kind.unit_amplitude)
+        design = np.array(springs.adaptive_phases(c, float(prev.phase), kind.unit_amplitude,
+                                                  kind.order))
     config = dataclasses.replace(point, spring=kind, design=None)
     try:
         return ocp.solve(config, setup, warm_start=dataclasses.replace(prev, design=design))
@@ -109,75 +139,138 @@ def _carry_over(point: OcpConfig, kind: AdaptiveSpring, prev: OcpResult | None,
         return None
 
 
-def neighbour_order(points: Sequence[OcpConfig]) -> list[int]:
-    """The order in which the envelope's points are solved: by speed, and at each
-    speed by initial angle, ascending and descending in turn (a snake), so that each
-    point of a warm-start chain follows a neighbour: the same horizon N at the next
-    angle, or the same angle at the next speed. (Warm starts across both, e.g. from
-    600 RPM at one angle to 300 RPM at the next, took hundreds of iterations or
-    failed.)"""
-    check_sequence("points", points, OcpConfig)
-    speeds = sorted({float(p.rpm) for p in points})
-    order: list[int] = []
-    for k, rpm in enumerate(speeds):
-        at = sorted((i for i, p in enumerate(points) if float(p.rpm) == rpm),
-                    key=lambda i: float(points[i].theta_init))
-        order += at if k % 2 == 0 else at[::-1]
-    return order
+@dataclass
+class AmplitudeLadder:
+    """One point up the ladder of unit amplitudes (see :func:`climb`), per amplitude
+    (K,): ``rms`` (N m) and ``cost`` of the best solution (NaN where every solve
+    failed), ``design`` (K, 2) its unit angles (rad), ``alive`` the paths (one per
+    start of the multistart) that solved, ``restarts`` the paths restarted cold,
+    ``iterations`` IPOPT iterations of all solves; ``solves`` OCP solves in all,
+    ``wall`` (s)."""
+
+    rms: np.ndarray
+    cost: np.ndarray
+    design: np.ndarray
+    alive: np.ndarray
+    restarts: np.ndarray
+    iterations: np.ndarray
+    solves: int
+    wall: float
+
+
+def _paths(config: OcpConfig, kind: AdaptiveSpring, paths: list, setup: Setup | None,
+           compile: bool, cold: bool) -> tuple[list[OcpResult | None], int]:
+    """The paths at ``config``'s amplitude: each carried on with its unit angles
+    (``keep=False``), or restarted cold from its start design where it failed or
+    ``cold``; and the number of cold restarts."""
+    carried = [None if cold or prev is None else carry_over(config, kind, prev, setup, False)
+               for prev in paths]
+    starts = ocp.start_designs(config)
+    carried += [None] * (len(starts) - len(carried))
+    lost = [j for j, r in enumerate(carried) if r is None]
+    if lost:
+        for j, r in zip(lost, ocp.solve_starts(config, setup, compile,
+                                               [starts[j] for j in lost]), strict=True):
+            carried[j] = r
+    return carried, len(lost)
+
+
+def climb(point: OcpConfig, amplitudes: Sequence[float], setup: Setup | None = None,
+          compile: bool = True, method: str = "ladder") -> AmplitudeLadder:
+    """Solve ``point`` with the adaptive spring at each of the increasing unit
+    ``amplitudes`` (N m). At the first, each start of the multistart on its own
+    (``ams.ocp.solve_starts``: the best is the multistart's solution). At each next
+    one, the previous best carried over with the same resultant (:func:`carry_over`,
+    ``keep=True``: the RMS cannot rise with A by more than the larger rotor inertia
+    costs), and with ``method`` "ladder" each start's path carried on with its unit
+    angles (restarted cold from its start design if it fails), with "multistart" a
+    cold multistart; the best of these solves is the point's solution there."""
+    check_instance("point", point, OcpConfig)
+    amps = check_vector("amplitudes (N m)", amplitudes, min_size=1)
+    if np.any(amps <= 0) or np.any(np.diff(amps) <= 0):
+        raise ValueError(f"amplitudes must be increasing values > 0 (N m), got {amps!r}")
+    check_bool("compile", compile)
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    order = point.spring.main_order if point.spring.name == "adaptive" else 2
+    t0 = time.perf_counter()
+    k_n = amps.size
+    rms, cost = np.full(k_n, np.nan), np.full(k_n, np.nan)
+    design = np.full((k_n, 2), np.nan)
+    alive, restarts, iterations = (np.zeros(k_n, int) for _ in range(3))
+    paths: list[OcpResult | None] = []
+    best: OcpResult | None = None
+    solves = 0
+    for k, a in enumerate(amps):
+        kind = adaptive_spring(float(a), order)
+        config = dataclasses.replace(point, spring=kind, design=None)
+        cold = k == 0 or method == "multistart"
+        paths, restarts[k] = _paths(config, kind, paths, setup, compile, cold)
+        solves += len(paths)
+        candidates = [r for r in paths if r is not None]
+        alive[k] = len(candidates)
+        if best is not None:
+            solves += 1
+            kept = carry_over(config, kind, best, setup, True)
+            candidates += [kept] if kept is not None else []
+        iterations[k] = sum(r.iterations for r in candidates)
+        best = min(candidates, key=lambda r: r.cost) if candidates else None
+        if best is not None:
+            rms[k], cost[k], design[k] = best.rms, best.cost, best.design
+    restarts[0] = 0
+    return AmplitudeLadder(rms=rms, cost=cost, design=design, alive=alive,
+                           restarts=restarts, iterations=iterations, solves=solves,
+                           wall=time.perf_counter() - t0)
 
 
 def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
                    weights: Sequence[float] | None = None, setup: Setup | None = None,
                    jobs: int = 1, root: Path = cache.RESULTS, recompute: bool = False,
-                   progress: bool = True, chains: int | None = None) -> EnvelopeSizing:
+                   progress: bool = True, method: str = "ladder") -> EnvelopeSizing:
     """Tabulate the envelope's figures (see :class:`EnvelopeSizing`) over the candidate
     unit amplitudes (N m). ``points``: the operating points (their spring is replaced);
-    ``weights``: of the points in the mean (default equal); the points are solved by
-    :func:`ams.sweep.run` with ``jobs`` parallel tasks in ``chains`` warm-start chains
-    (None: one per task; ``len(points)``: every point a cold multistart) and cached
-    under ``root``, and each point is also solved from its own solution at the previous
-    amplitude (with the same resultant, see ``_carry_over``; ``jobs`` joblib tasks),
-    keeping the better: a larger A reaches every spring a smaller one does, so the
-    tabulated RMS cannot rise with A by more than what the
-    larger rotor inertia costs."""
+    ``weights``: of the points in the mean (default equal). Each point climbs the
+    ladder of amplitudes (:func:`climb` with ``method``, one joblib task per point,
+    ``jobs`` at once) and is solved without spring (:func:`ams.sweep.run`); both are
+    cached under ``root`` (``recompute``: solve again)."""
     check_sequence("points", points, OcpConfig)
     amps = check_vector("amplitudes (N m)", amplitudes, min_size=2)
     w = (np.full(len(points), 1.0) if weights is None
          else check_vector("weights", weights, size=len(points), non_negative=True))
     _check_points(points, amps, w)
+    check_bool("recompute", recompute)
+    check_bool("progress", progress)
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ValueError(f"jobs must be an integer >= 1, got {jobs!r}")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     w = w / w.sum()
+    s = setup_or_default(setup)
     order = points[0].spring.main_order if points[0].spring.name == "adaptive" else 2
 
-    walk = neighbour_order(points)
-
-    def run(kind) -> tuple[sweep.Sweep, list[OcpResult | None]]:
-        """The sweep of every point with ``kind`` (solved in :func:`neighbour_order`)
-        and its results in the order of ``points``."""
-        configs = [dataclasses.replace(points[i], spring=kind, design=None) for i in walk]
-        out = sweep.run(configs, setup=setup, jobs=jobs, chains=chains, root=root,
-                        recompute=recompute, progress=progress)
-        results: list[OcpResult | None] = [None] * len(points)
-        for k, i in enumerate(walk):
-            results[i] = out.results[k]
-        return out, results
-
-    none, none_results = run(NoSpring(order))
-    solves = none.solved
-    rms = np.full((amps.size, len(points)), np.nan)
-    previous: list[OcpResult | None] = [None] * len(points)
-    for k, a in enumerate(amps):
-        kind = adaptive_spring(a, order)
-        out, kept = run(kind)
-        solves += out.solved
-        carries = Parallel(n_jobs=jobs)(delayed(_carry_over)(points[i], kind, prev, setup)
-                                        for i, prev in enumerate(previous))
-        for i, carried in enumerate(carries):
-            solves += carried is not None
-            if carried is not None and (kept[i] is None or carried.cost < kept[i].cost):
-                kept[i] = carried
-        rms[k] = [r.rms if r is not None else np.nan for r in kept]
-        previous = kept
-    rms_none = np.array([np.nan if r is None else r.rms for r in none_results])
+    none = sweep.run([dataclasses.replace(p, spring=NoSpring(order), design=None)
+                      for p in points], setup=s, jobs=jobs, chains=len(points), root=root,
+                     recompute=recompute, progress=progress)
+    store = PointStore(s, Path(root), (*MODEL_CODE, sys.modules[__name__]))
+    inputs = [{"point": dataclasses.replace(p, spring=adaptive_spring(amps[0], order),
+                                            design=None),
+               "amplitudes": amps, "setup": s, "method": method} for p in points]
+    ladders = [None if recompute else store.get("envelope_ladder", x, AmplitudeLadder)
+               for x in inputs]
+    # the longest horizons (lowest speeds) first, so that no long task runs alone last
+    todo = sorted((i for i, lad in enumerate(ladders) if lad is None),
+                  key=lambda i: -points[i].n)
+    bar = tqdm(total=len(points), desc="envelope points", disable=not progress,
+               initial=len(points) - len(todo))
+    parallel = Parallel(n_jobs=jobs, return_as="generator")
+    for i, lad in zip(todo, parallel(delayed(climb)(inputs[i]["point"], amps, s, True, method)
+                                     for i in todo), strict=True):
+        store.put("envelope_ladder", inputs[i], lad)
+        ladders[i] = lad
+        bar.update()
+    bar.close()
+    rms = np.array([lad.rms for lad in ladders]).T
+    rms_none = np.array([np.nan if r is None else r.rms for r in none.results])
     ratio = rms / rms_none[None, :]
     failed = np.sum(~np.isfinite(rms), axis=1)
     return EnvelopeSizing(
@@ -188,7 +281,7 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
         all_better=(failed == 0) & np.all(ratio < 1.0, axis=1),
         magnet_energy=np.array([2 * float(springs.magnet_energy(a, order)) for a in amps]),
         rotor_inertia=np.array([adaptive_spring(a, order).rotor_inertia for a in amps]),
-        failed=failed, solves=int(solves))
+        failed=failed, solves=int(none.solved + sum(ladders[i].solves for i in todo)))
 
 
 def knee(sizing: EnvelopeSizing, within: float = 0.01) -> float:

@@ -204,7 +204,8 @@ class PointStore:
         check_instance("root", root, (str, Path))
         self.setup, self.root, self.code = setup, Path(root), tuple(code)
 
-    def _get(self, name: str, inputs: dict, kind: type):
+    def get(self, name: str, inputs: dict, kind: type):
+        """The cached record ``name`` of ``inputs`` (of type ``kind``), or None."""
         def missing():
             raise LookupError
         try:
@@ -213,7 +214,8 @@ class PointStore:
         except LookupError:
             return None
 
-    def _put(self, name: str, inputs: dict, record) -> None:
+    def put(self, name: str, inputs: dict, record) -> None:
+        """Cache ``record`` as ``name`` of ``inputs``."""
         cache.get_or_compute(name, lambda: record, inputs, type(record), code=self.code,
                              recompute=True, root=self.root)
 
@@ -225,15 +227,15 @@ class PointStore:
     def point(self, config: OcpConfig) -> SolvedPoint | FailedPoint | None:
         """The cached record of a point, or None."""
         inputs = {"config": config, "setup": self.setup}
-        return (self._get("sweep_point", inputs, SolvedPoint)
-                or self._get("sweep_point_failed", inputs, FailedPoint))
+        return (self.get("sweep_point", inputs, SolvedPoint)
+                or self.get("sweep_point_failed", inputs, FailedPoint))
 
     def save_point(self, config: OcpConfig, record: SolvedPoint | FailedPoint) -> None:
         """Cache a point's record (and drop a record of the other kind)."""
         inputs = {"config": config, "setup": self.setup}
         ok = isinstance(record, SolvedPoint)
         self._forget("sweep_point_failed" if ok else "sweep_point", inputs)
-        self._put("sweep_point" if ok else "sweep_point_failed", inputs, record)
+        self.put("sweep_point" if ok else "sweep_point_failed", inputs, record)
 
     def guard_inputs(self, config: OcpConfig, source: SolvedPoint,
                      base: SolvedPoint | None) -> dict:
@@ -244,15 +246,15 @@ class PointStore:
 
     def guard(self, inputs: dict) -> tuple[GuardCheck | None, SolvedPoint | None]:
         """The cached guard check and its improving solution (None if missing)."""
-        check = self._get("sweep_guard", inputs, GuardCheck)
-        better = self._get("sweep_guard_point", inputs, SolvedPoint) if check else None
+        check = self.get("sweep_guard", inputs, GuardCheck)
+        better = self.get("sweep_guard_point", inputs, SolvedPoint) if check else None
         return check, better
 
     def save_guard(self, inputs: dict, check: GuardCheck, better: SolvedPoint | None) -> None:
         """Cache a guard check (and its solution if it improves the point)."""
         if better is not None:
-            self._put("sweep_guard_point", inputs, better)
-        self._put("sweep_guard", inputs, check)
+            self.put("sweep_guard_point", inputs, better)
+        self.put("sweep_guard", inputs, check)
 
 
 def as_result(record: SolvedPoint) -> OcpResult:

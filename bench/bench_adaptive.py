@@ -66,8 +66,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as root:
         t0 = time.perf_counter()
         sizing = envelope.size_amplitude(points, ad.ENVELOPE_AMPLITUDES, jobs=ad.JOBS,
-                                         root=Path(root), progress=False,
-                                         chains=ad.ENVELOPE_CHAINS)
+                                         root=Path(root), progress=False)
         wall = time.perf_counter() - t0
     rpms = "-".join(f"{r:.0f}" for r in (min(ad.ENVELOPE_RPMS), max(ad.ENVELOPE_RPMS)))
     print(f"envelope sizing, {len(ad.ENVELOPE_AMPLITUDES)} amplitudes x {len(points)} points "

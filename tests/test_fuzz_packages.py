@@ -50,6 +50,7 @@ EXEMPT = {
     "sweep_cli.add_parser": "argparse plumbing (the flags' checks are tested in test_sweep)",
     "sweep_cli.run_command": "argparse plumbing (the flags' checks are tested in test_sweep)",
     "envelope.EnvelopeSizing": "a result record built by size_amplitude()",
+    "envelope.AmplitudeLadder": "a result record built by climb()",
 }
 
 TS = 1.0 / 4000.0
@@ -127,6 +128,11 @@ def solved_point() -> sweep_points.SolvedPoint:
 def small_sizing() -> envelope.EnvelopeSizing:
     return envelope.size_amplitude([ENVELOPE_POINT], [4.0, 6.0], root=SWEEP_ROOT,
                                    progress=False)
+
+
+@cache
+def small_ladder_start() -> ocp.OcpResult:
+    return ocp.solve(dataclasses.replace(ENVELOPE_POINT, spring=AdaptiveSpring(2, 4.0)))
 
 
 P3 = np.array([[1.0, 0.0, 0.0], [0.5, 1.0, 0.0], [0.2, 0.5, 1.0]])
@@ -294,7 +300,13 @@ TABLE: list[Entry] = [
                                     "weights": None, "jobs": 1, "root": SWEEP_ROOT,
                                     "progress": False},
           ("points", "amplitudes", "weights", "jobs"), seconds=120.0),
-    Entry(envelope.neighbour_order, {"points": POINTS}),
+    Entry(envelope.carry_over, lambda: {"point": ENVELOPE_POINT,
+                                        "kind": AdaptiveSpring(2, 6.0),
+                                        "prev": small_ladder_start(), "setup": None,
+                                        "keep": True}, ("point", "kind", "prev", "keep")),
+    Entry(envelope.climb, {"point": ENVELOPE_POINT, "amplitudes": (4.0, 6.0), "setup": None,
+                           "compile": False, "method": "ladder"},
+          ("point", "amplitudes", "compile", "method"), seconds=120.0),
     Entry(envelope.knee, lambda: {"sizing": small_sizing(), "within": 0.01}),
 ]
 

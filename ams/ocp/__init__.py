@@ -34,7 +34,7 @@ from .bounds import (
 )
 from .diagnose import MARGIN, check_feasible, likely_causes, spring_energy_range
 from .guess import inverse_dynamics_guess, start_designs, warm_guess
-from .multistart import WARM_MAX_ITER, solve
+from .multistart import WARM_MAX_ITER, solve, solve_starts
 from .problem import (
     DEFAULT_ALPHA,
     MAX_INTERVALS,
@@ -68,6 +68,6 @@ __all__ = [
     "angle_rows", "angle_step", "as_dict", "build_solver", "check_feasible",
     "config_from_dict", "constraint_bounds", "design_bounds", "inverse_dynamics_guess",
     "likely_causes", "make_result", "nlp_parameters", "objective", "ramp_steps", "solve",
-    "solver_for", "speed_bounds", "spring_energy_range", "stage_function", "start_designs",
-    "variable_bounds", "warm_guess",
+    "solve_starts", "solver_for", "speed_bounds", "spring_energy_range", "stage_function",
+    "start_designs", "variable_bounds", "warm_guess",
 ]

@@ -16,7 +16,7 @@ from .problem import OcpConfig, OcpResult, OcpSolveError
 from .solution import make_result
 from .solver import solver_for
 
-__all__ = ["WARM_MAX_ITER", "solve"]
+__all__ = ["WARM_MAX_ITER", "solve", "solve_starts"]
 
 #: IPOPT iteration limit of a warm-started solve (a warm start from a solved neighbour
 #: takes 5-90 iterations; one that needs hundreds is slower than the multistart).
@@ -82,6 +82,31 @@ def _multistart_shared(config: OcpConfig, designs: list[np.ndarray], setup: Setu
     if errors:
         raise errors[0]
     return [r for r in reports if r is not None]
+
+
+def solve_starts(config: OcpConfig, setup: Setup | None = None, compile: bool = True,
+                 designs: list[np.ndarray] | None = None) -> list[OcpResult | None]:
+    """Every start of :func:`solve`'s multistart (or the given start ``designs``)
+    solved on its own, in this process: one solution per start (its ``starts`` lists
+    that start only), None where IPOPT failed. For callers that follow each start
+    further, e.g. up a ladder of spring amplitudes (:mod:`ams.envelope`)."""
+    check_instance("config", config, OcpConfig)
+    check_feasible(config, setup)
+    lo, hi = design_bounds(config)
+    if designs is None:
+        designs = start_designs(config)
+    elif not isinstance(designs, list | tuple) or not designs:
+        raise ValueError(f"designs must be a non-empty list of start designs, got {designs!r}")
+    out: list[OcpResult | None] = []
+    for d0 in designs:
+        d0 = np.asarray(d0, float)
+        if d0.shape != lo.shape or not np.all(np.isfinite(d0)):
+            raise ValueError(f"each start design must be {lo.size} finite values, got {d0!r}")
+        report = _solve_start(config, np.clip(d0, lo, hi), None, setup, compile)
+        public = {k: v for k, v in report.items() if k not in ("w", "stats", "message")}
+        out.append(make_result(config, report["w"], report["stats"], [public], setup)
+                   if report["success"] else None)
+    return out
 
 
 def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,

@@ -22,7 +22,7 @@ from ..params import ROOT
 from . import fixed_spring
 
 __all__ = [
-    "AT_LIMIT", "ENVELOPE_AMPLITUDES", "ENVELOPE_CHAINS", "ENVELOPE_RPMS", "ENVELOPE_THETAS",
+    "AT_LIMIT", "ENVELOPE_AMPLITUDES", "ENVELOPE_RPMS", "ENVELOPE_THETAS",
     "JOBS", "RPMS",
     "SWEEP_ROOT", "THETAS", "UNIT_AMPLITUDE", "OperatingSweep", "base_config", "branch_jumps",
     "envelope_sizing", "paper_statements", "reproduce", "rpm_sweep", "scorecard_values",
@@ -38,12 +38,6 @@ UNIT_AMPLITUDE = 10.0
 ENVELOPE_RPMS = (400.0, 500.0, 600.0)
 ENVELOPE_THETAS = tuple(float(t) for t in 2 * np.pi * np.arange(8) / 8)
 ENVELOPE_AMPLITUDES = (2.0, 4.0, 6.0, 8.0, 10.0, 16.0)
-#: The envelope's points are solved each from its own multistart (one chain per point):
-#: on this coarse grid (100 RPM, 45 degrees apart) warm starts from the neighbour saved
-#: about a third of the time at 600 RPM but settled on a worse optimum at one point
-#: (A = 4 N m: mean RMS 0.4 % higher); the carry-over from the previous amplitude still
-#: warm-starts each point.
-ENVELOPE_CHAINS = len(ENVELOPE_RPMS) * len(ENVELOPE_THETAS)
 #: Where the sweeps keep their per-point solutions (not committed: a scratch cache).
 SWEEP_ROOT = ROOT / ".cache" / "sweeps"
 #: A peak torque above this fraction of the limit counts as held at the limit.
@@ -188,7 +182,7 @@ def envelope_sizing(recompute: bool = False, progress: bool = False
         points = [base_config(r, t) for t in ENVELOPE_THETAS for r in ENVELOPE_RPMS]
         return envelope.size_amplitude(points, ENVELOPE_AMPLITUDES, jobs=JOBS,
                                        root=SWEEP_ROOT, recompute=recompute,
-                                       progress=progress, chains=ENVELOPE_CHAINS)
+                                       progress=progress)
 
     return cache.get_or_compute(
         "adaptive_envelope", compute,
