@@ -16,8 +16,8 @@ at each next A every start's solution is carried on with its unit angles, and th
 best solution so far with the unit angles turned so that the larger units give the
 same resultant (Eq. 4 inverse, :func:`carry_over`), a spring torque the larger A can
 always reach, so the tabulated RMS cannot rise with A by more than what the larger
-rotor inertia costs; a path that fails restarts cold from its start design. A
-carried-on start takes a third to a half of the iterations of a cold one. On the
+rotor inertia costs; a path that fails restarts cold from its start design.
+Carried-on starts take about three quarters of the iterations of cold ones. On the
 adaptive-spring chapter's envelope (24 points x 6 amplitudes) the ladder gives the
 same optimum as a cold multistart at every amplitude at all 144 entries; on small
 cases it has missed one that only a cold start found (by up to 0.35 %):

@@ -288,6 +288,29 @@ def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool | str, basis: str
     np.testing.assert_allclose(hess, hess_ref, rtol=1e-9, atol=1e-8)
 
 
+def test_solve_with_our_derivatives_equals_casadi_ad() -> None:
+    """IPOPT with the stage-wise derivative functions (whose Jacobian function leaves
+    the slot of g at zero) takes the same iterations to the same optimum as IPOPT
+    with CasADi's own derivatives of the same NLP: the slot is never read."""
+    import casadi as ca
+
+    from ams.ocp import solver as ocp_solver
+
+    cfg = SMALL
+    solver = ocp_solver.solver_for(cfg, SETUP, compile=False)
+    opts = {k: v for k, v in ocp_solver.IPOPT_OPTIONS.items() if k != "no_nlp_grad"}
+    ref = ca.nlpsol("ref", "ipopt", solver.nlp.nlp, opts)
+    layout = ocp.Layout(cfg.n)
+    lbw, ubw = ocp.variable_bounds(cfg, layout)
+    lbg, ubg = ocp.constraint_bounds(cfg)
+    w0 = np.clip(ocp.inverse_dynamics_guess(cfg, ocp.start_designs(cfg)[0], SETUP), lbw, ubw)
+    sol = ref(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg, p=ocp.nlp_parameters(cfg))
+    w, stats = solver.solve(cfg, w0)
+    assert ref.stats()["success"] and stats["iter_count"] == ref.stats()["iter_count"]
+    np.testing.assert_allclose(w, np.asarray(sol["x"]).ravel(), rtol=1e-7, atol=1e-7)
+    assert not np.any(np.asarray(solver.nlp.jac_g(w, ocp.nlp_parameters(cfg))[0]))
+
+
 # ------------------------------------------------------- speed bounds in crank angle
 def _angle_envelope(cfg: OcpConfig, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The angle-basis bounds of Eq. 8b written out independently of ams.ocp: ramps of
