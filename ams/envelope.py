@@ -19,8 +19,9 @@ always reach, so the tabulated RMS cannot rise with A by more than what the larg
 rotor inertia costs; a path that fails restarts cold from its start design.
 Carried-on starts take about three quarters of the iterations of cold ones. On the
 adaptive-spring chapter's envelope (24 points x 6 amplitudes) the ladder gives the
-same optimum as a cold multistart at every amplitude at all 144 entries; on small
-cases it has missed one that only a cold start found (by up to 0.35 %):
+same optimum as a cold multistart at every amplitude at all 144 entries; on 20
+amplitudes of small cases (2 revolutions, 2 starts) it missed one optimum that only
+a cold start found, by 0.12 %:
 ``method="multistart"`` runs the cold multistart at every amplitude instead. Each
 point's ladder is one joblib task, cached under ``envelope_ladder``; the points
 without spring go through :func:`ams.sweep.run`.

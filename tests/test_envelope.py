@@ -37,8 +37,9 @@ def test_climb_ladder_against_cold_multistarts() -> None:
     """At the first amplitude both methods give the multistart's solution; with
     "multistart" each next amplitude is no worse than a cold multistart there, and the
     ladder (each start carried on, no cold multistart) stays within 0.5 % of it on
-    this small case (it can miss an optimum only a cold start finds: up to 0.35 % on
-    such cases, none on the chapter's envelope); with either, the RMS does not rise
+    this small case (it can miss an optimum only a cold start finds: by 0.12 % at one
+    of 20 amplitudes of such cases, none on the chapter's envelope); with either, the
+    RMS does not rise
     with A by more than the larger rotor inertia costs."""
     amps = [4.0, 8.0, 12.0]
     config = dataclasses.replace(SMALL, spring=envelope.adaptive_spring(amps[0]))
