@@ -39,8 +39,7 @@ def test_climb_ladder_against_cold_multistarts() -> None:
     ladder (each start carried on, no cold multistart) stays within 0.5 % of it on
     this small case (it can miss an optimum only a cold start finds: by 0.12 % at one
     of 20 amplitudes of such cases, none on the chapter's envelope); with either, the
-    RMS does not rise
-    with A by more than the larger rotor inertia costs."""
+    RMS does not rise with A by more than the larger rotor inertia costs."""
     amps = [4.0, 8.0, 12.0]
     config = dataclasses.replace(SMALL, spring=envelope.adaptive_spring(amps[0]))
     ladder = envelope.climb(config, amps)
