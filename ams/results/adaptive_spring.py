@@ -25,8 +25,8 @@ __all__ = [
     "AT_LIMIT", "ENVELOPE_AMPLITUDES", "ENVELOPE_RPMS", "ENVELOPE_THETAS",
     "JOBS", "RPMS",
     "SWEEP_ROOT", "THETAS", "UNIT_AMPLITUDE", "OperatingSweep", "base_config", "branch_jumps",
-    "envelope_sizing", "paper_statements", "reproduce", "rpm_sweep", "scorecard_values",
-    "theta_sweep",
+    "envelope_sizing", "ladder_gap", "paper_statements", "reproduce", "rpm_sweep",
+    "scorecard_values", "theta_sweep",
 ]
 
 #: Sec. 3.4: 300-600 RPM (we use steps of 25 RPM), theta_init over [0, 2 pi) at 600 RPM.
@@ -175,19 +175,32 @@ def theta_sweep(recompute: bool = False, progress: bool = False) -> OperatingSwe
                                 OperatingSweep, recompute=recompute)
 
 
-def envelope_sizing(recompute: bool = False, progress: bool = False
-                    ) -> envelope.EnvelopeSizing:
-    """The unit amplitude sized for 400-600 RPM x 8 theta_init (equal weights)."""
+def envelope_sizing(recompute: bool = False, progress: bool = False,
+                    method: str = "ladder") -> envelope.EnvelopeSizing:
+    """The unit amplitude sized for 400-600 RPM x 8 theta_init (equal weights), each
+    point up the ladder of amplitudes or, with ``method="multistart"`` (the check of
+    the ladder), by a cold multistart at every amplitude (see
+    :func:`ams.envelope.climb`)."""
     def compute() -> envelope.EnvelopeSizing:
         points = [base_config(r, t) for t in ENVELOPE_THETAS for r in ENVELOPE_RPMS]
         return envelope.size_amplitude(points, ENVELOPE_AMPLITUDES, jobs=JOBS,
                                        root=SWEEP_ROOT, recompute=recompute,
-                                       progress=progress)
+                                       progress=progress, method=method)
 
     return cache.get_or_compute(
-        "adaptive_envelope", compute,
+        "adaptive_envelope" if method == "ladder" else f"adaptive_envelope_{method}",
+        compute,
         {"config": base_config(), "rpm": ENVELOPE_RPMS, "theta_init": ENVELOPE_THETAS,
-         "amplitudes": ENVELOPE_AMPLITUDES}, envelope.EnvelopeSizing, recompute=recompute)
+         "amplitudes": ENVELOPE_AMPLITUDES, "method": method}, envelope.EnvelopeSizing,
+        recompute=recompute)
+
+
+def ladder_gap() -> tuple[float, float]:
+    """The largest and the smallest relative difference (%) of the envelope's RMS values
+    up the ladder against those of a cold multistart at every amplitude (positive: the
+    ladder is worse)."""
+    gap = 100 * (envelope_sizing().rms / envelope_sizing(method="multistart").rms - 1)
+    return float(np.nanmax(gap)), float(np.nanmin(gap))
 
 
 def branch_jumps(result: OperatingSweep, threshold: float = 0.3) -> list[int]:
@@ -249,6 +262,7 @@ def scorecard_values(recompute: bool = False) -> dict[str, float]:
         "envelope.mean_rms_ratio_at_10": float(env.mean_rms[at10]
                                                / np.sum(env.weights * env.rms_none)),
         "envelope.all_better_at_10": float(env.all_better[at10]),
+        "envelope.ladder_vs_multistart": ladder_gap()[0],
     }
 
 
@@ -257,3 +271,4 @@ def reproduce() -> None:
     rpm_sweep(recompute=True, progress=True)
     theta_sweep(recompute=True, progress=True)
     envelope_sizing(recompute=True, progress=True)
+    envelope_sizing(recompute=True, progress=True, method="multistart")
