@@ -7,7 +7,7 @@ MATHJAX_VERSION := 3.2.2
 BOOK_STATIC := .cache/book_static
 MATHJAX := $(BOOK_STATIC)/mathjax/tex-chtml.js
 
-.PHONY: all venv book check-stale check-book test lint reproduce bench scorecard clean lab \
+.PHONY: all venv book check-stale check-book test lint reproduce reproduce-all bench scorecard clean lab \
 	notebooks
 
 all: test book
@@ -81,9 +81,14 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(PY) -m ruff check ams tests bench
 
-# Recompute every cached result in data/results from scratch (with progress bars).
+# Compute the cached results in data/results that are missing or stale (with progress
+# bars); reproduce-all recomputes every one from scratch (a result whose numbers did not
+# change keeps its files).
 reproduce: $(STAMP)
 	$(PY) -m ams reproduce
+
+reproduce-all: $(STAMP)
+	$(PY) -m ams reproduce --all
 
 scorecard: $(STAMP)
 	$(PY) -m ams scorecard

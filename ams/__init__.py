@@ -11,32 +11,41 @@ re-exported here; each lives in the module named after its concept of the paper:
 * the drivetrain (Eq. 5) and its simulator: :class:`DrivetrainConfig`, :func:`simulate`;
 * the co-design OCP (Eq. 7-9): :class:`OcpConfig`, :class:`SpeedBounds`,
   :func:`solve`, :class:`OcpResult`;
-* paper vs ours: :func:`ams.scorecard.scorecard` (also ``python -m ams scorecard``).
+* paper vs ours: :func:`ams.repro.scorecard.scorecard` (also ``python -m ams scorecard``).
 """
 
+from collections.abc import Callable
 from importlib import import_module
 
-#: Where each re-exported name lives. They are loaded on first use (PEP 562), so that
-#: importing one module of the package does not import all of them (and so that the
-#: cache keys of a result cover only the code it really uses).
+
+def lazy_exports(package: str, exports: dict[str, str]
+                 ) -> tuple[Callable[[str], object], Callable[[], list[str]]]:
+    """``(__getattr__, __dir__)`` of a package face whose names, ``{name: submodule}``,
+    are imported on first use (PEP 562): importing one module of a sub-package then
+    imports none of its siblings, so the cache key of a result covers only the code
+    it really uses."""
+
+    def getattr_(name: str) -> object:
+        if name in exports:
+            return getattr(import_module(f"{package}.{exports[name]}"), name)
+        raise AttributeError(f"module {package!r} has no attribute {name!r}")
+
+    def dir_() -> list[str]:
+        return sorted(set(vars(import_module(package))) | set(exports))
+
+    return getattr_, dir_
+
+
+#: Where each re-exported name lives (loaded on first use, see :func:`lazy_exports`).
 _EXPORTS = {
-    "AdaptiveSpring": "spring_kinds", "DrivetrainConfig": "drivetrain",
-    "FourierSeriesSpring": "spring_kinds", "NoSpring": "spring_kinds", "OcpConfig": "ocp",
-    "OcpResult": "ocp", "PrototypeSpring": "spring_kinds", "Setup": "params",
-    "SineSpring": "spring_kinds", "SpeedBounds": "ocp", "decompose": "fourier",
-    "default_setup": "params", "load_setup": "params", "simulate": "sim", "solve": "ocp",
+    "AdaptiveSpring": "springs.kinds", "DrivetrainConfig": "drivetrain.model",
+    "FourierSeriesSpring": "springs.kinds", "NoSpring": "springs.kinds", "OcpConfig": "ocp",
+    "OcpResult": "ocp", "PrototypeSpring": "springs.kinds", "Setup": "core.params",
+    "SineSpring": "springs.kinds", "SpeedBounds": "ocp", "decompose": "springs.fourier",
+    "default_setup": "core.params", "load_setup": "core.params",
+    "simulate": "drivetrain.sim", "solve": "ocp",
 }
-
-
-def __getattr__(name: str):
-    if name in _EXPORTS:
-        return getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_EXPORTS))
-
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __version__ = "0.1.0"
 

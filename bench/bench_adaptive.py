@@ -17,7 +17,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from ams import envelope
+from ams.adaptive import envelope
 from ams.results import adaptive_spring as ad
 
 GOAL_THETA = 40.0  # s, both cases, clean cache (solver builds included)
@@ -32,7 +32,7 @@ def load() -> str:
 _THETA = """
 import json, sys, tempfile, time
 from pathlib import Path
-from ams import sweep
+from ams.adaptive import sweep
 from ams.results import adaptive_spring as ad
 chains = None if sys.argv[1] == "warm" else len(ad.THETAS)
 configs = [ad.base_config(600.0, th) for th in ad.THETAS]

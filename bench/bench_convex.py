@@ -9,9 +9,9 @@ from __future__ import annotations
 import time
 
 from ams.convex import feasible_sets, fixed_motion, path
-from ams.ocp import periodic as periodic_ocp
+from ams.convex import periodic as periodic_ocp
 from ams.results import fixed_spring
-from ams.spring_kinds import SineSpring
+from ams.springs.kinds import SineSpring
 
 GOAL_LEVEL1 = 0.05  # s, one Level-1 re-solve
 GOAL_LEVEL2 = 1.0  # s, one Level-2 solve at 2000 points

@@ -15,7 +15,7 @@ import tempfile
 import time
 
 from ams.__main__ import main
-from ams.params import ROOT
+from ams.core.params import ROOT
 
 GOAL = 60.0  # s, 2 cores, clean point cache
 JOBS = 2

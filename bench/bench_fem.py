@@ -1,6 +1,6 @@
 """Speed of the FE solver against the goals of issue 3 (run with ``make bench``).
 
-On the speed mesh (``ams.results.fem_verification.FAST``), for the M-19 / NdFeB 42H spring:
+On the speed mesh (``ams.results.fem.verification.FAST``), for the M-19 / NdFeB 42H spring:
 one cold nonlinear field solve (goal <= 0.2 s) and a 91-angle warm-started torque curve
 (goal <= 5 s). Prints time per solve, Newton iterations, peak memory and the ratios to the
 goals, and the mesh's torque accuracy against a 4x finer mesh (from the result cache).
@@ -11,7 +11,7 @@ from __future__ import annotations
 import resource
 import sys
 
-from ams.results import fem_verification as fv
+from ams.results.fem import verification as fv
 
 GOAL_SOLVE = 0.2  # s per nonlinear solve
 GOAL_CURVE = 5.0  # s per 91-angle curve

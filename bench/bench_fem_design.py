@@ -20,12 +20,12 @@ import time
 
 import numpy as np
 
-from ams.fem import design_cost as dc
+from ams.fem.design import cost as dc
 from ams.fem.mesh import MeshSpec, build_mesh
 from ams.fem.solver import prepare
 from ams.fem.torque import torque_curve
 from ams.results import component_design as cd
-from ams.results import fem_verification as fv
+from ams.results.fem import verification as fv
 
 GOAL_EVAL = 0.5  # s per candidate (36 angles)
 GOAL_ACCURACY = 0.5  # % pointwise torque error of the design mesh

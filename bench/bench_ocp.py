@@ -18,7 +18,7 @@ import numpy as np
 
 from ams import ocp
 from ams.ocp import solver as ocp_solver
-from ams.spring_kinds import NoSpring
+from ams.springs.kinds import NoSpring
 
 GOAL_SOLVE = 0.23  # s, one co-design solve (solver built)
 GOAL_MULTISTART = 1.5  # s, 5 starts in 2 processes, repeated call

@@ -11,7 +11,7 @@ import time
 
 from ams import ocp
 from ams.results import rig as results
-from ams.results import rig_ilc
+from ams.results.rig import ilc as rig_ilc
 from ams.rig import experiment, ilc, model_link
 from ams.rig.plant import ALL_MISMATCHES
 

@@ -1,4 +1,4 @@
-"""Speed of the zero-order-hold simulator (ams.sim): 5,000 samples at 4 kHz of the
+"""Speed of the zero-order-hold simulator (ams.drivetrain.sim): 5,000 samples at 4 kHz of the
 reduced drivetrain with the prototype spring (RK4, 8 substeps per sample), closed
 loop through the C-compiled step with a Python controller, and open loop in one
 mapaccum call. Prints times and their ratio to the goal (ratio <= 1 meets it). Not
@@ -10,9 +10,10 @@ import time
 
 import numpy as np
 
-from ams import drivetrain, sim
-from ams.drivetrain import DrivetrainConfig
-from ams.spring_kinds import PrototypeSpring
+from ams.drivetrain import model as drivetrain
+from ams.drivetrain import sim
+from ams.drivetrain.model import DrivetrainConfig
+from ams.springs.kinds import PrototypeSpring
 
 GOAL_CLOSED = 0.5  # s, one closed-loop rig cycle of 5,000 samples
 STEPS = 5000

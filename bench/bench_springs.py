@@ -12,7 +12,8 @@ import time
 import casadi as ca
 import numpy as np
 
-from ams import fourier, springs
+from ams.springs import fourier
+from ams.springs import models as springs
 
 
 def best_of(fn, repeat: int = 5) -> float:

@@ -23,9 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ams import jit, sweep
+from ams.adaptive import sweep
+from ams.core import jit
 from ams.ocp import OcpConfig
-from ams.spring_kinds import AdaptiveSpring, NoSpring
+from ams.springs.kinds import AdaptiveSpring, NoSpring
 
 GOAL_CACHED = 15.0  # s, both cases, compiled solvers cached
 GOAL_CLEAN = 40.0  # s, both cases, from a clean cache (solver builds included)
@@ -46,9 +47,9 @@ def load() -> str:
 _CLEAN = """
 import json, sys, tempfile, time
 from pathlib import Path
-from ams import sweep
+from ams.adaptive import sweep
 from ams.ocp import OcpConfig
-from ams.spring_kinds import AdaptiveSpring, NoSpring
+from ams.springs.kinds import AdaptiveSpring, NoSpring
 rpm = [float(r) for r in sys.argv[1].split(",")]
 configs = sweep.grid(OcpConfig(spring=AdaptiveSpring()), rpm=rpm,
                      springs=[NoSpring(), AdaptiveSpring()])

@@ -1,5 +1,5 @@
 """Write the load tables of the example machines from their kinematics (see
-ams.machine_examples for the formulas): ``press_load.csv`` (slider-crank press,
+ams.design.examples for the formulas): ``press_load.csv`` (slider-crank press,
 forming-force pulse) and ``pick_and_place_load.csv`` (cycloidal cam law).
 
 Run from the repository root: ``python examples/make_tables.py``.
@@ -7,7 +7,7 @@ Run from the repository root: ``python examples/make_tables.py``.
 
 from pathlib import Path
 
-from ams import machine_examples as mex
+from ams.design import examples as mex
 
 HERE = Path(__file__).resolve().parent
 

@@ -19,16 +19,12 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from fuzzing import Entry, table_tests  # noqa: E402
 
-from ams.fem import (  # noqa: E402
+from ams.fem import (
     assemble,
     crosscheck,
-    design_cost,
-    design_search,
-    design_space,
     drawing,
     exact,
     factor,
-    femm_lua,
     fields,
     geometry,
     magnets3d,
@@ -37,6 +33,10 @@ from ams.fem import (  # noqa: E402
     solver,
     torque,
 )
+from ams.fem.design import cost as design_cost
+from ams.fem.design import femm_lua
+from ams.fem.design import search as design_search
+from ams.fem.design import space as design_space
 
 MODULES = (assemble, crosscheck, design_cost, design_search, design_space, drawing, exact,
            factor, femm_lua, fields, geometry, magnets3d, materials, mesh, solver, torque)

@@ -14,19 +14,13 @@ import casadi as ca
 import numpy as np
 from fuzzing import Entry, table_tests
 
-from ams import (
-    checks,
-    drivetrain,
-    fourier,
-    linkage,
-    metrics,
-    ocp,
-    params,
-    sim,
-    spring_kinds,
-    springs,
-    targets,
-)
+from ams import ocp
+from ams.core import checks, metrics, params
+from ams.drivetrain import linkage, sim, targets
+from ams.drivetrain import model as drivetrain
+from ams.springs import fourier
+from ams.springs import kinds as spring_kinds
+from ams.springs import models as springs
 
 MODULES = (checks, fourier, linkage, metrics, params, springs, targets)
 #: Public callables without an entry, and why.

@@ -11,9 +11,14 @@ from functools import cache
 import numpy as np
 from fuzzing import Entry, table_tests, uncovered
 
-from ams import design_cli, design_report, design_run, machine, machine_examples, mechanism
-from ams.params import default_setup
-from ams.spring_kinds import SineSpring
+from ams.core import loads as mechanism
+from ams.core.params import default_setup
+from ams.design import cli as design_cli
+from ams.design import examples as machine_examples
+from ams.design import machine
+from ams.design import report as design_report
+from ams.design import run as design_run
+from ams.springs.kinds import SineSpring
 
 MODULES = (design_cli, design_report, design_run, machine, machine_examples, mechanism)
 #: Public callables without an entry, and why.

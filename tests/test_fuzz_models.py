@@ -9,7 +9,7 @@ entry in :data:`TABLE` (or a reason in :data:`EXEMPT`). The model modules are in
 
 Entries that solve an OCP use a tiny problem (one revolution, 30 intervals of 5 ms, one
 start) built once by a factory, and fuzz the arguments of the call itself; the settings'
-fields are fuzzed at :class:`~ams.ocp.OcpConfig` and :class:`~ams.ocp.periodic.PeriodicConfig`.
+fields are fuzzed at :class:`~ams.ocp.OcpConfig` and :class:`~ams.convex.periodic.PeriodicConfig`.
 Functions that return a CasADi function or a closure are wrapped (same name and module)
 so that the function they build is evaluated at a valid point and its value checked.
 """
@@ -35,36 +35,26 @@ from test_fuzz_inputs import TABLE as INPUTS_TABLE
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from ams import (  # noqa: E402
-    angles,
-    backend,
-    cache,
-    coverage,
-    dependencies,
-    drawings,
-    drivetrain,
-    jit,
-    params,
-    plots,
-    resimulate,
-    scorecard,
-    scorecard_reference,
-    sim,
-    spring_kinds,
-    stagewise,
-)
 from ams import ocp as _ocp  # noqa: E402
-from ams.ocp import (  # noqa: E402
+from ams.convex import periodic
+from ams.core import angles, backend, jit, params, stagewise
+from ams.drivetrain import model as drivetrain
+from ams.drivetrain import sim
+from ams.figures import drawings, plots
+from ams.ocp import (
     bounds,
     diagnose,
     guess,
     multistart,
-    periodic,
     problem,
+    resimulate,
     solution,
     transcription,
 )
 from ams.ocp import solver as ocp_solver  # noqa: E402
+from ams.repro import cache, coverage, dependencies, scorecard
+from ams.repro import reference as scorecard_reference
+from ams.springs import kinds as spring_kinds
 
 MODULES = (problem, bounds, transcription, ocp_solver, guess, solution, multistart, diagnose,
            periodic, jit, drivetrain, sim, spring_kinds, backend, angles, stagewise, resimulate,
@@ -343,7 +333,7 @@ TABLE: list[Entry] = [
           ("result", "setup", "rtol", "atol", "substeps"), seconds=20),
     # cache
     Entry(cache.canonical, {"obj": {"a": 1.0, "b": [1, 2.5]}}),
-    Entry(cache.cache_key, {"name": "tiny", "inputs": {"x": 1.0}, "module": "ams.angles"},
+    Entry(cache.cache_key, {"name": "tiny", "inputs": {"x": 1.0}, "module": "ams.core.angles"},
           ("inputs", "inputs.x")),
     Entry(cache.get_or_compute, lambda: {"name": "tiny", "fn": lambda: Tiny(2.0),
                                          "inputs": {"x": 1.0}, "result_type": Tiny,

@@ -18,12 +18,19 @@ import cvxpy as cp
 import numpy as np
 from fuzzing import Entry, table_tests
 
-from ams import envelope, ocp, sweep, sweep_cli, sweep_grid, sweep_points, sweep_table
-from ams.convex import alternation, feasible_sets, fixed_motion, path
-from ams.ocp import periodic
-from ams.params import default_setup
+from ams import ocp
+from ams.adaptive import cli as sweep_cli
+from ams.adaptive import (
+    envelope,
+    sweep,
+)
+from ams.adaptive import grid as sweep_grid
+from ams.adaptive import points as sweep_points
+from ams.adaptive import table as sweep_table
+from ams.convex import alternation, feasible_sets, fixed_motion, path, periodic
+from ams.core.params import default_setup
 from ams.rig import controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run
-from ams.spring_kinds import AdaptiveSpring, NoSpring, PrototypeSpring, SineSpring
+from ams.springs.kinds import AdaptiveSpring, NoSpring, PrototypeSpring, SineSpring
 
 MODULES = (controller, cycle, encoder, experiment, ilc, model_link, plant, preset, run,
            alternation, feasible_sets, fixed_motion, path, sweep, sweep_grid, sweep_points,

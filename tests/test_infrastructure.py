@@ -8,7 +8,8 @@ import sys
 
 import pytest
 
-from ams import cache, params, scorecard
+from ams.core import params
+from ams.repro import cache, scorecard
 
 
 def test_table1_loads():

@@ -19,10 +19,11 @@ ROOT = Path(ams.__file__).resolve().parent.parent
 MODULES = sorted(m.name for m in pkgutil.walk_packages(ams.__path__, "ams."))
 #: Modules of plumbing (storage, checks, book helpers, orchestration) and unitless
 #: maths: their docstrings need not name a unit. Every other module models physics.
-PLUMBING = ("ams.__main__", "ams.backend", "ams.cache", "ams.checks", "ams.coverage",
-            "ams.dependencies", "ams.drawings", "ams.plots", "ams.scorecard",
-            "ams.scorecard_reference", "ams.sweep", "ams.sweep_cli", "ams.sweep_grid",
-            "ams.sweep_points", "ams.sweep_table", "ams.angles")
+PLUMBING = ("ams.__main__", "ams.core.backend", "ams.repro.cache", "ams.core.checks",
+            "ams.repro.coverage", "ams.repro.dependencies", "ams.figures.drawings",
+            "ams.figures.plots", "ams.repro.scorecard", "ams.repro.reproduce",
+            "ams.repro.reference", "ams.adaptive.sweep", "ams.adaptive.cli", "ams.adaptive.grid",
+            "ams.adaptive.points", "ams.adaptive.table", "ams.core.angles")
 #: Public callables whose docstrings do not name units yet. Keep this list empty.
 UNITS_PENDING: set[str] = set()
 #: Modules not yet in the API chapter. Keep this list empty.

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import ocp
-from ..checks import check_instance, check_integer, check_number
+from ..core.checks import check_instance, check_integer, check_number
+from ..core.params import Setup, default_setup
 from ..ocp import OcpConfig, OcpResult
-from ..params import Setup, default_setup
 from .feasible_sets import spring_set
 from .fixed_motion import motion_of, size_spring
 

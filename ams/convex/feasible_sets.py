@@ -9,7 +9,7 @@ theta)`` (N m, theta the spring angle in rad); a unit ``A sin(n (theta + phi))``
   order cone each. A single sine unit of amplitude at most A is the disk of radius A.
   Two units of amplitude A (the adaptive spring, Eq. 4) reach *exactly* the disk of
   radius 2A: every point of it is ``A e^{i n phi1} + A e^{i n phi2}`` for some phases
-  (:func:`ams.springs.adaptive_phases`). Optionally one magnet-energy budget over all
+  (:func:`ams.springs.models.adaptive_phases`). Optionally one magnet-energy budget over all
   orders, ``sum_n E_magnet(||(a_n, b_n)||, n) <= E`` (Eq. 6's ``E_magnet``, linear in A).
 * ``"prototype"`` -- Eq. 13: orders 2 and 4 locked together,
   ``(a_2 + i b_2, a_4 + i b_4) = (8.8 (z1 + z2), 1.8 (z1^2 + z2^2))`` with ``z_j =
@@ -20,7 +20,7 @@ theta)`` (N m, theta the spring angle in rad); a unit ``A sin(n (theta + phi))``
   hull is exact (a semidefinite cone); its interior points are not springs, so a
   relaxed optimum is mapped back by :func:`recover` to the nearest unit phases.
 
-The only function that reads a :mod:`ams.spring_kinds` is
+The only function that reads a :mod:`ams.springs.kinds` is
 :func:`spring_set`.
 """
 
@@ -32,8 +32,7 @@ import cvxpy as cp
 import numpy as np
 from scipy.optimize import minimize
 
-from .. import springs
-from ..checks import (
+from ..core.checks import (
     MAX_ORDER,
     ArgumentTypeError,
     check_bool,
@@ -44,7 +43,8 @@ from ..checks import (
     check_number,
     check_vector,
 )
-from ..spring_kinds import KINDS_TUPLE, SpringKind
+from ..springs import models as springs
+from ..springs.kinds import KINDS_TUPLE, SpringKind
 
 __all__ = ["SpringSet", "spring_set", "constraints", "recover", "design_coefficients",
            "coefficient_basis", "unit_phases_grid"]

@@ -7,7 +7,7 @@ of Eq. 7b fixes the motor torque of every interval once the spring is chosen:
     u_k = [ (omega_{k+1} - omega_k) / Ts - (Q_k / M_k + Q_{k+1} / M_{k+1}) / 2 ]
           / [ (1 / M_k + 1 / M_{k+1}) / 2 ],
 
-with ``Q = T_spring(theta) - C omega - M'/2 omega^2`` (:func:`ams.ocp.periodic.path_terms`).
+with ``Q = T_spring(theta) - C omega - M'/2 omega^2`` (:func:`ams.convex.periodic.path_terms`).
 The spring torque is linear in its Fourier coefficients c, so ``u = u0 + G c`` is
 affine, provided the spring's rotor inertia in M is *held* at a given value (here it
 is; it is not optimised, see :func:`torque_map`). Minimising the Eq. 8a cost
@@ -31,12 +31,12 @@ import cvxpy as cp
 import numpy as np
 from scipy.optimize import minimize
 
-from .. import metrics
-from ..checks import check_choice, check_instance, check_number, check_vector
+from ..core import metrics
+from ..core.checks import check_choice, check_instance, check_number, check_vector
+from ..core.params import Setup, default_setup
 from ..ocp import OcpResult
-from ..ocp import periodic as periodic_ocp
 from ..ocp.problem import MAX_INTERVALS
-from ..params import Setup, default_setup
+from . import periodic as periodic_ocp
 from .feasible_sets import (
     SpringSet,
     coefficient_basis,

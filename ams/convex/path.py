@@ -3,7 +3,7 @@ relaxation (Verscheure et al. 2009's convex time-energy path tracking, applied t
 one-DOF four-bar; Eq. 5 reduced, the periodic counterpart of Eq. 7-8).
 
 In the crank angle, with ``beta = omega^2 / omega_mean^2`` as the variable, the
-grid problem of :func:`ams.ocp.periodic.solve_grid` reads, per interval i (midpoint
+grid problem of :func:`ams.convex.periodic.solve_grid` reads, per interval i (midpoint
 angle theta_m, step h)::
 
     omega_mean^2 [M (beta_{i+1} - beta_i) / (2 h) + M' (beta_i + beta_{i+1}) / 4]
@@ -42,9 +42,9 @@ import numpy as np
 from scipy import sparse
 from tqdm import tqdm
 
-from ..checks import check_choice, check_instance, check_integer, check_number, check_vector
-from ..ocp import periodic as po
-from ..params import Setup, default_setup
+from ..core.checks import check_choice, check_instance, check_integer, check_number, check_vector
+from ..core.params import Setup, default_setup
+from . import periodic as po
 from .feasible_sets import SpringSet, coefficient_basis, constraints, recover
 from .fixed_motion import ConvexSolveError
 

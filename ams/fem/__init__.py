@@ -13,10 +13,10 @@ Pipeline (one concept per module):
 * :mod:`~ams.fem.fields` - flux density and stored energy;
 * :mod:`~ams.fem.torque` - Arkkio and Maxwell-stress torque per metre of length;
 * :mod:`~ams.fem.exact` - exact per-harmonic reference for linear concentric annuli;
-* ``ams.fem.design_space`` - the component design's parameters (Table 4) and map;
-* ``ams.fem.design_cost`` - its cost (Eq. 10-12), torque match, starts, one evaluation;
-* ``ams.fem.design_search`` - NOMAD 4 and SciPy searches with an evaluation log;
-* ``ams.fem.femm_lua`` - a FEMM 4.2 Lua script of a geometry and its torque sweep;
+* ``ams.fem.design.space`` - the component design's parameters (Table 4) and map;
+* ``ams.fem.design.cost`` - its cost (Eq. 10-12), torque match, starts, one evaluation;
+* ``ams.fem.design.search`` - NOMAD 4 and SciPy searches with an evaluation log;
+* ``ams.fem.design.femm_lua`` - a FEMM 4.2 Lua script of a geometry and its torque sweep;
 * ``ams.fem.drawing`` - drawings of a geometry and its field.
 
 Units: SI (m, T, A/m, Wb/m, N m/m); angles in radians.

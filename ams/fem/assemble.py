@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from ..checks import ArgumentTypeError, check_finite, check_integer
+from ..core.checks import ArgumentTypeError, check_finite, check_integer
 
 __all__ = [
     "Pattern", "gradients", "local_stiffness", "magnet_load", "pattern", "scatter",

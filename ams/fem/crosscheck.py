@@ -37,7 +37,7 @@ from skfem import (
 from skfem import solve as skfem_solve
 from skfem.helpers import dot, grad
 
-from ..checks import check_finite, check_instance, check_integer, check_number
+from ..core.checks import check_finite, check_instance, check_integer, check_number
 from . import assemble
 from .geometry import SpringGeometry
 from .materials import MU0

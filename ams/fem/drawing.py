@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.patches import Wedge
 from matplotlib.tri import Triangulation
 
-from ..checks import check_bool, check_instance, check_integer
+from ..core.checks import check_bool, check_instance, check_integer
 from .geometry import SpringGeometry
 
 IRON_COLOR = "0.72"

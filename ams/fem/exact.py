@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import check_finite, check_instance, check_integer, check_number, check_sequence
+from ..core.checks import check_finite, check_instance, check_integer, check_number, check_sequence
 from .geometry import Magnet, Part, SpringGeometry, unique_radii
 from .materials import MU0, BHCurve, LinearMaterial
 

@@ -24,7 +24,7 @@ import numpy as np
 import qdldl
 import scipy.sparse as sp
 
-from ..checks import check_finite, check_instance, check_integer
+from ..core.checks import check_finite, check_instance, check_integer
 from .mesh import PolarMesh, triangles
 
 __all__ = ["Factor", "FactorCache", "factorise", "new_cache"]

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import check_instance
+from ..core.checks import check_instance
 from .mesh import ROTOR, triangles
 from .solver import Model, Solution
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..checks import (
+from ..core.checks import (
     check_bool,
     check_instance,
     check_integer,

@@ -28,7 +28,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..checks import check_instance, check_integer, check_number, check_vector
+from ..core.checks import check_instance, check_integer, check_number, check_vector
 from .exact import exact_solution, exact_torque
 from .geometry import Magnet, Part, SpringGeometry
 from .materials import MU0

@@ -26,8 +26,8 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from ..checks import check_instance, check_number, check_vector
-from ..params import DATA
+from ..core.checks import check_instance, check_number, check_vector
+from ..core.params import DATA
 
 __all__ = [
     "AIR", "MATERIALS", "MU0", "MU0_UNDERSHOOT", "BHCurve", "LinearMaterial",

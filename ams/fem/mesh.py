@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import check_instance, check_integer, check_number
+from ..core.checks import check_instance, check_integer, check_number
 from .geometry import TWO_PI, Part, SpringGeometry
 
 __all__ = [

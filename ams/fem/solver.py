@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from ..checks import check_finite, check_instance, check_integer, check_number
+from ..core.checks import check_finite, check_instance, check_integer, check_number
 from . import assemble, factor
 from .materials import MU0, BHCurve, LinearMaterial, Reluctivity, reluctivity
 from .mesh import BAND, IRON, MAGNET, PolarMesh, rotation_steps, triangles

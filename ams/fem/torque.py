@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import check_bool, check_finite, check_instance, check_integer, check_number
+from ..core.checks import check_bool, check_finite, check_instance, check_integer, check_number
 from .fields import grad_a
 from .materials import MU0
 from .mesh import rotation_steps

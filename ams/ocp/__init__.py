@@ -9,7 +9,7 @@
 * :mod:`~ams.ocp.multistart` -- :func:`solve`;
 * :mod:`~ams.ocp.diagnose` -- infeasibility found before solving, and likely causes
   when IPOPT fails;
-* :mod:`~ams.ocp.periodic` -- the steady periodic cycle, in the time domain and on a
+* :mod:`~ams.convex.periodic` -- the steady periodic cycle, in the time domain and on a
   crank-angle grid (imported on its own: ``from ams.ocp import periodic``).
 
 A solve that IPOPT does not report as successful raises :class:`OcpSolveError`
@@ -51,13 +51,7 @@ from .problem import (
 )
 from .solution import make_result
 from .solver import IPOPT_OPTIONS, UPGRADE_AFTER, OcpSolver, build_solver, solver_for
-from .transcription import (
-    Layout,
-    nlp_parameters,
-    objective,
-    stage_function,
-    variable_bounds,
-)
+from .transcription import Layout, nlp_parameters, objective, stage_function, variable_bounds
 
 __all__ = [
     "BASES", "DEFAULT_ALPHA", "IPOPT_OPTIONS", "LOWERS", "MARGIN", "MAX_INTERVALS",

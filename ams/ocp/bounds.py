@@ -13,8 +13,8 @@ from typing import TYPE_CHECKING
 import casadi as ca
 import numpy as np
 
-from .. import backend as bk
-from ..checks import check_finite, check_instance, check_number
+from ..core import backend as bk
+from ..core.checks import check_finite, check_instance, check_number
 
 if TYPE_CHECKING:
     from .problem import OcpConfig

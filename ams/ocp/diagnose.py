@@ -21,9 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import drivetrain
-from ..checks import check_instance
-from ..params import Setup, setup_or_default
+from ..core.checks import check_instance
+from ..core.params import Setup, setup_or_default
+from ..drivetrain import model as drivetrain
 from .bounds import ramp_steps, speed_bounds
 from .problem import OcpConfig, OcpInfeasibleError
 

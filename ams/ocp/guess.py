@@ -7,9 +7,9 @@ import dataclasses
 
 import numpy as np
 
-from .. import drivetrain
-from ..checks import check_finite, check_instance
-from ..params import Setup, setup_or_default
+from ..core.checks import check_finite, check_instance
+from ..core.params import Setup, setup_or_default
+from ..drivetrain import model as drivetrain
 from .bounds import design_bounds, speed_bounds
 from .problem import OcpConfig
 from .transcription import Layout
@@ -47,7 +47,7 @@ def inverse_dynamics_guess(config: OcpConfig, design: np.ndarray,
 def start_designs(config: OcpConfig) -> list[np.ndarray]:
     """Initial designs p0 of the multistart (Sec. 3.2.1): the fixed design, or the
     spring kind's ``config.starts`` designs spread over its phase (see
-    :mod:`ams.spring_kinds`)."""
+    :mod:`ams.springs.kinds`)."""
     check_instance("config", config, OcpConfig)
     if config.spring.name == "none" or config.design is not None:
         lo, _ = design_bounds(config)

@@ -7,8 +7,8 @@ import threading
 
 import numpy as np
 
-from ..checks import check_instance
-from ..params import Setup
+from ..core.checks import check_instance
+from ..core.params import Setup
 from .bounds import design_bounds
 from .diagnose import check_feasible
 from .guess import inverse_dynamics_guess, start_designs, warm_guess
@@ -89,7 +89,7 @@ def solve_starts(config: OcpConfig, setup: Setup | None = None, compile: bool = 
     """Every start of :func:`solve`'s multistart (or the given start ``designs``)
     solved on its own, in this process: one solution per start (its ``starts`` lists
     that start only), None where IPOPT failed. For callers that follow each start
-    further, e.g. up a ladder of spring amplitudes (:mod:`ams.envelope`)."""
+    further, e.g. up a ladder of spring amplitudes (:mod:`ams.adaptive.envelope`)."""
     check_instance("config", config, OcpConfig)
     check_feasible(config, setup)
     lo, hi = design_bounds(config)

@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import spring_kinds
-from ..checks import check_finite, check_instance
-from ..drivetrain import DrivetrainConfig
-from ..spring_kinds import NoSpring, SineSpring, SpringKind
+from ..core.checks import check_finite, check_instance
+from ..drivetrain.model import DrivetrainConfig
+from ..springs import kinds as spring_kinds
+from ..springs.kinds import NoSpring, SineSpring, SpringKind
 from .bounds import SpeedBounds
 
 __all__ = [
@@ -82,8 +82,8 @@ class OcpConfig:
     """Everything that defines one co-design OCP (SI units, angles in rad).
 
     rpm: mean crank speed (RPM); theta_init: crank angle at t = 0 (rad); spring: the
-    spring kind (:mod:`ams.spring_kinds`); design: fixed design vector p (None:
-    optimise it; ignored for :class:`~ams.spring_kinds.NoSpring`); revolutions: total
+    spring kind (:mod:`ams.springs.kinds`); design: fixed design vector p (None:
+    optimise it; ignored for :class:`~ams.springs.kinds.NoSpring`); revolutions: total
     crank revolutions (Eq. 8d); sample_time: Ts (s); intervals: N (None: ``round(2100
     (600 / rpm) (revolutions + 1/2) / 10.5 (5e-4 s / Ts))``, the paper's N = 2100 at
     600 RPM, 10 revolutions and Ts = 0.5 ms, scaled to the same drive cycle in crank
@@ -119,7 +119,7 @@ class OcpConfig:
                 or not math.isfinite(self.alpha) or self.alpha < 0):
             raise ValueError(f"alpha must be a finite number >= 0 (s^2), got {self.alpha!r}")
         if not isinstance(self.spring, spring_kinds.KINDS_TUPLE):
-            raise TypeError(f"spring must be a spring kind of ams.spring_kinds, "
+            raise TypeError(f"spring must be a spring kind of ams.springs.kinds, "
                             f"got {self.spring!r}")
         if not isinstance(self.bounds, SpeedBounds):
             raise TypeError(f"bounds must be a SpeedBounds, got {self.bounds!r}")

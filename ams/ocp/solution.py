@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import metrics
-from ..checks import check_finite, check_instance
-from ..params import Setup, setup_or_default
+from ..core import metrics
+from ..core.checks import check_finite, check_instance
+from ..core.params import Setup, setup_or_default
 from .bounds import speed_bounds
 from .problem import OcpConfig, OcpResult, as_dict
 from .transcription import Layout

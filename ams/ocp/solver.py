@@ -2,7 +2,7 @@
 built once per *structure* (horizon, spring structure, linkage choices, speed-bound
 basis) and reused; ``theta_init`` and ``alpha`` are NLP parameters.
 
-The NLP's functions come from :mod:`ams.stagewise`: the horizon's compiled library if
+The NLP's functions come from :mod:`ams.core.stagewise`: the horizon's compiled library if
 it is on disk, else the per-stage library mapped over the horizon, swapped for the
 horizon's library (compiled in the background) once the solves have taken
 :data:`UPGRADE_AFTER` s of CPU.
@@ -21,10 +21,10 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from .. import stagewise
-from ..checks import check_instance
-from ..drivetrain import DrivetrainConfig
-from ..params import Setup, setup_or_default
+from ..core import stagewise
+from ..core.checks import check_instance
+from ..core.params import Setup, setup_or_default
+from ..drivetrain.model import DrivetrainConfig
 from .bounds import constraint_bounds
 from .problem import OcpConfig, OcpSolveError
 from .transcription import Layout, nlp_parameters, objective, stage_function, variable_bounds
@@ -93,7 +93,7 @@ class OcpSolver:
     capped: dict = dataclasses.field(default_factory=dict)
 
     def _refresh(self) -> None:
-        """Switch to the per-horizon C library (:mod:`ams.stagewise`) once it is on
+        """Switch to the per-horizon C library (:mod:`ams.core.stagewise`) once it is on
         disk or compiled by :attr:`pending`; start compiling it in the background once
         the solves with the mapped per-stage functions have taken
         :data:`UPGRADE_AFTER` s of CPU. The two give the same numbers."""
@@ -163,7 +163,7 @@ def build_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
     the OCP (Eq. 7-8) with N = n intervals of ``sample_time`` s and speed bounds in
     ``basis`` ("time": variable bounds; "angle": constraint rows, Eq. 8b).
     ``drivetrain.theta_init`` is ignored: theta_init is an NLP parameter. ``compile``:
-    see :func:`ams.stagewise.build`; True (the default) uses the horizon's compiled
+    see :func:`ams.core.stagewise.build`; True (the default) uses the horizon's compiled
     library if it is on disk, else the per-stage one, and compiles the horizon's in
     the background once the solves have taken :data:`UPGRADE_AFTER` s of CPU."""
     s = setup_or_default(setup)

@@ -25,17 +25,11 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .. import drivetrain
-from ..checks import check_choice, check_instance, check_integer, check_number
-from ..drivetrain import DrivetrainConfig
-from ..params import Setup
-from .bounds import (
-    N_ANGLE_PARAMS,
-    angle_bound_parameters,
-    angle_rows,
-    design_bounds,
-    speed_bounds,
-)
+from ..core.checks import check_choice, check_instance, check_integer, check_number
+from ..core.params import Setup
+from ..drivetrain import model as drivetrain
+from ..drivetrain.model import DrivetrainConfig
+from .bounds import N_ANGLE_PARAMS, angle_bound_parameters, angle_rows, design_bounds, speed_bounds
 from .problem import MAX_INTERVALS, OcpConfig
 
 __all__ = [

@@ -3,7 +3,7 @@ the FE design of one rotor-stator unit with NOMAD, the optimiser comparison, the
 harmonic, two FE units in series, the rotor inertia, a two-harmonic target and the 3D
 end-effect cross-check of the optimised unit's magnets (magpylib).
 
-Searches are cached through :func:`ams.cache.get_or_compute` (``data/results/design_*``);
+Searches are cached through :func:`ams.repro.cache.get_or_compute` (``data/results/design_*``);
 their timings are those of the machine that made the cache. Torques: N m (2D ones N m/m),
 angles rad, lengths m, times s.
 """
@@ -17,17 +17,20 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm import tqdm
 
-from .. import cache, fourier, springs, targets
-from ..fem import design_cost as dc
-from ..fem import design_search as dsr
-from ..fem import design_space as dsp
+from ..core.params import default_setup
+from ..drivetrain import targets
 from ..fem import fields
 from ..fem import magnets3d as m3d
+from ..fem.design import cost as dc
+from ..fem.design import search as dsr
+from ..fem.design import space as dsp
 from ..fem.materials import MATERIALS
 from ..fem.mesh import build_mesh, global_xy, triangles
 from ..fem.solver import prepare, solve
 from ..fem.torque import torque_curve
-from ..params import default_setup
+from ..repro import cache
+from ..springs import fourier
+from ..springs import models as springs
 
 CODE = dsr.CODE + (dsr, fourier, springs, targets, sys.modules[__name__])
 CODE_3D = CODE + (m3d,)
@@ -60,7 +63,7 @@ def sine_space() -> tuple[dsp.DesignSpace, np.ndarray]:
 
 
 def fourbar_target() -> np.ndarray:
-    """Two-harmonic profile (N m at :func:`ams.fem.design_cost.angles`): the two largest
+    """Two-harmonic profile (N m at :func:`ams.fem.design.cost.angles`): the two largest
     units of the four-bar load torque at 600 RPM (Fourier chapter), scaled so that the
     larger unit has the amplitude of one spring unit, 10 N m."""
     th = np.linspace(0.0, 2 * np.pi, 720, endpoint=False)
@@ -254,9 +257,9 @@ FEMM_SCRIPT = cache.RESULTS.parent / "femm" / "optimised_unit.lua"  # written by
 
 
 def femm_export(run: DesignRun | None = None) -> str:
-    """The optimised unit as a FEMM 4.2 Lua script (:mod:`ams.fem.femm_lua`): its axial
+    """The optimised unit as a FEMM 4.2 Lua script (:mod:`ams.fem.design.femm_lua`): its axial
     length (m) as FEMM's depth, the 36 rotor angles (rad) of the design, 0.5 mm mesh."""
-    from ..fem.femm_lua import femm_script
+    from ..fem.design.femm_lua import femm_script
 
     run = run if run is not None else design()
     return femm_script(geometry_of(run), run.length, run.angles)

@@ -10,8 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import drivetrain, linkage
-from ..params import default_setup
+from ..core.params import default_setup
+from ..drivetrain import linkage
+from ..drivetrain import model as drivetrain
 
 __all__ = ["DEMO_DESIGN", "DEMO_SAMPLE_TIME", "DaeVsOde", "dae_vs_ode", "inertial_ripple",
            "reproduce", "scorecard_values", "table2_sizes"]
@@ -77,7 +78,7 @@ def dae_vs_ode() -> DaeVsOde:
 
 
 def scorecard_values(recompute: bool = False) -> dict[str, float]:
-    """No rows: Table 1 is checked by :mod:`ams.results.setup`."""
+    """No rows: Table 1 is checked by :mod:`ams.results.intro.table1`."""
     return {}
 
 

@@ -10,7 +10,9 @@ import warnings
 
 import numpy as np
 
-from .. import fourier, springs, targets
+from ..drivetrain import targets
+from ..springs import fourier
+from ..springs import models as springs
 
 __all__ = ["SLIDER", "built_spring", "fourbar_example", "nonuniform_example", "reproduce",
            "scorecard_values", "slider_example"]

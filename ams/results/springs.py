@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import springs
-from ..scorecard import paper_value
+from ..repro.scorecard import paper_value
+from ..springs import models as springs
 
 __all__ = [
     "PAPER_SINE_AMPLITUDE", "PAPER_SINE_ORDER", "SETTING_RPM", "inertia_readings",

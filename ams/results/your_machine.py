@@ -1,11 +1,11 @@
 """Results of the chapter "Your machine": the design run of the shipped slider-crank
 press (``examples/press.toml``, load table ``examples/press_load.csv`` from
-:func:`ams.machine_examples.slider_crank_table`) through :func:`ams.design_run.run_design`,
+:func:`ams.design.examples.slider_crank_table`) through :func:`ams.design.run.run_design`,
 as ``python -m ams design examples/press.toml`` runs it.
 
 The OCP points are cached by the sweep engine in a scratch folder
 (``.cache/sweeps/machine_press``); the chapter's summary, a
-:class:`~ams.design_run.DesignRun`, is stored through :func:`ams.cache.get_or_compute`
+:class:`~ams.design.run.DesignRun`, is stored through :func:`ams.repro.cache.get_or_compute`
 in ``data/results/machine_press``.
 """
 
@@ -15,10 +15,12 @@ import dataclasses
 
 import numpy as np
 
-from .. import cache, design_run, metrics
-from ..design_run import DesignRun
-from ..machine import Machine, load_machine
-from ..params import ROOT
+from ..core import metrics
+from ..core.params import ROOT
+from ..design import run as design_run
+from ..design.machine import Machine, load_machine
+from ..design.run import DesignRun
+from ..repro import cache
 
 __all__ = ["JOBS", "PRESS", "SWEEP_ROOT", "machine", "press", "reproduce",
            "scorecard_values"]

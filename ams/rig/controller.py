@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import check_instance, check_number, check_vector
+from ..core.checks import check_instance, check_number, check_vector
 from .encoder import Encoder, SpeedEstimator
 
 __all__ = ["PIGains", "SpeedController", "design_gains"]

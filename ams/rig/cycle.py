@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import check_number
+from ..core.checks import check_number
 
 __all__ = ["DriveCycle"]
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..checks import check_instance, check_integer, check_number
+from ..core.checks import check_instance, check_integer, check_number
 
 __all__ = ["DEFAULT_CPR", "Encoder", "SpeedEstimator"]
 

@@ -21,10 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import metrics
-from ..checks import check_finite, check_instance
+from ..core import metrics
+from ..core.checks import check_finite, check_instance
+from ..core.params import Setup
 from ..ocp import OcpResult
-from ..params import Setup
 from .cycle import DriveCycle
 from .model_link import MINIMAL_SETTING, nearest_setting, result_config, speed_bounds_on_grid
 from .run import RigRun, RigSettings, run_rig

@@ -35,8 +35,7 @@ import numpy as np
 from scipy.signal import lfilter
 from scipy.sparse.linalg import LinearOperator, svds
 
-from .. import sim
-from ..checks import (
+from ..core.checks import (
     ArgumentTypeError,
     check_finite,
     check_instance,
@@ -44,7 +43,8 @@ from ..checks import (
     check_number,
     check_vector,
 )
-from ..params import Setup, default_setup
+from ..core.params import Setup, default_setup
+from ..drivetrain import sim
 from . import plant
 from .plant import Mismatches
 from .run import MAX_TORQUE, RigSettings, check_speeds, run_rig

@@ -14,18 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import check_instance, check_integer, check_number, check_vector
-from ..drivetrain import DrivetrainConfig
-from ..ocp import (
-    MAX_INTERVALS,
-    OcpConfig,
-    OcpResult,
-    SpeedBounds,
-    config_from_dict,
-    speed_bounds,
-)
-from ..spring_kinds import NoSpring, PrototypeSpring
-from ..springs import PROTOTYPE_NPP
+from ..core.checks import check_instance, check_integer, check_number, check_vector
+from ..drivetrain.model import DrivetrainConfig
+from ..ocp import MAX_INTERVALS, OcpConfig, OcpResult, SpeedBounds, config_from_dict, speed_bounds
+from ..springs.kinds import NoSpring, PrototypeSpring
+from ..springs.models import PROTOTYPE_NPP
 
 __all__ = ["EXPERIMENT_REVOLUTIONS", "EXPERIMENT_THETA_INIT", "EXPERIMENT_TORQUE_LIMIT",
            "MINIMAL_SETTING", "OCP_SAMPLE_TIME", "experiment_ocp_config", "linkage_config",

@@ -32,10 +32,8 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
-from .. import backend as bk
-from .. import drivetrain, springs
-from .. import linkage as lk
-from ..checks import (
+from ..core import backend as bk
+from ..core.checks import (
     MAX_ORDER,
     check_bool,
     check_finite,
@@ -44,7 +42,10 @@ from ..checks import (
     check_number,
     check_vector,
 )
-from ..params import Setup, default_setup
+from ..core.params import Setup, default_setup
+from ..drivetrain import linkage as lk
+from ..drivetrain import model as drivetrain
+from ..springs import models as springs
 from .model_link import EXPERIMENT_THETA_INIT, linkage_config
 
 __all__ = ["ALL_MISMATCHES", "MISMATCH_NAMES", "NO_MISMATCHES", "Mismatches", "N_PARAMS",

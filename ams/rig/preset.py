@@ -23,9 +23,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .. import drivetrain, metrics, sim, springs
-from ..checks import check_instance, check_number, check_vector
-from ..params import Setup, default_setup
+from ..core import metrics
+from ..core.checks import check_instance, check_number, check_vector
+from ..core.params import Setup, default_setup
+from ..drivetrain import model as drivetrain
+from ..drivetrain import sim
+from ..springs import models as springs
 from .model_link import EXPERIMENT_THETA_INIT, EXPERIMENT_TORQUE_LIMIT, linkage_config
 
 __all__ = ["PresetManoeuvre", "PresetResult", "breakeven_time", "preset_energy",

@@ -1,6 +1,6 @@
 """One run of the simulated rig: plant (:mod:`ams.rig.plant`) + encoder + the 4 kHz
 controller (:mod:`ams.rig.controller`), through the package's zero-order-hold
-simulator (:mod:`ams.sim`), and the measurements as on the rig (Sec. 5.2): the
+simulator (:mod:`ams.drivetrain.sim`), and the measurements as on the rig (Sec. 5.2): the
 measured torque (feed-forward + feedback, after saturation), the measured speed
 (the drive's estimate), and the energy of Eq. 9,
 
@@ -22,9 +22,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import metrics, sim
-from ..checks import check_bool, check_instance, check_integer, check_number, check_vector
-from ..params import Setup, default_setup
+from ..core import metrics
+from ..core.checks import check_bool, check_instance, check_integer, check_number, check_vector
+from ..core.params import Setup, default_setup
+from ..drivetrain import sim
 from . import plant
 from .controller import PIGains, SpeedController, design_gains
 from .encoder import Encoder

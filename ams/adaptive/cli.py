@@ -1,0 +1,174 @@
+"""``python -m ams sweep``: a sweep of operating points from the command line.
+
+For example ``python -m ams sweep --rpm 300:600:25 --theta-init 3.3 --spring adaptive
+--jobs 2`` solves 13 points, prints the summary table and writes ``sweep.csv`` and
+``sweep.json`` to ``--out``. Value flags take one number, a comma list, or a range:
+``--rpm a:b:step`` (RPM, b included), ``--theta-init a:b:n`` (n angles in rad from a
+to b, b excluded: angles are periodic); a number may be written with ``pi``
+(``2pi``, ``pi/2``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+from ..core.checks import ArgumentTypeError, check_choice
+from ..ocp import OcpConfig
+from ..repro.cache import RESULTS
+from ..springs.kinds import AdaptiveSpring, NoSpring, PrototypeSpring, SineSpring
+from . import sweep
+
+__all__ = ["SPRINGS", "add_parser", "parse_values", "run_command"]
+
+#: Spring kinds by their flag value.
+SPRINGS = ("none", "sine", "adaptive", "prototype")
+_PI = re.compile(r"^([+-]?[0-9.eE+-]*)\*?pi(?:/([0-9.eE+-]+))?$")
+
+
+def _number(text: str) -> float:
+    text = text.strip()
+    match = _PI.match(text)
+    try:
+        if match:
+            factor = float(match.group(1)) if match.group(1) not in ("", "+", "-") else float(
+                match.group(1) + "1")
+            value = factor * math.pi / (float(match.group(2)) if match.group(2) else 1.0)
+        else:
+            value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+def parse_values(text: str, range_kind: str) -> list[float]:
+    """The values of a flag: ``x``, ``x,y,...`` or ``a:b:c``; for ``range_kind``
+    ``"step"`` c is the step (b included), for ``"count"`` the number of values (b
+    excluded). Raises ``argparse.ArgumentTypeError`` (argparse names the flag)."""
+    if not isinstance(text, str):
+        raise ArgumentTypeError(f"text must be a string of values, got {text!r}")
+    check_choice("range_kind", range_kind, ("step", "count"))
+    parts = text.split(":")
+    if len(parts) == 1:
+        values = [_number(t) for t in text.split(",") if t.strip()]
+        if not values:
+            raise argparse.ArgumentTypeError("no value given")
+        return values
+    if len(parts) != 3:
+        last = "step" if range_kind == "step" else "n"
+        raise argparse.ArgumentTypeError(f"a range is a:b:{last}, got {text!r}")
+    a, b, c = (_number(t) for t in parts)
+    if range_kind == "step":
+        if c <= 0 or b < a:
+            raise argparse.ArgumentTypeError(
+                f"a:b:step needs a <= b and step > 0, got {text!r}")
+        count = int(math.floor((b - a) / c + 1e-9)) + 1
+        return [a + k * c for k in range(count)]
+    if c < 1 or c != int(c):
+        raise argparse.ArgumentTypeError(f"a:b:n needs an integer n >= 1, got {text!r}")
+    return [a + (b - a) * k / int(c) for k in range(int(c))]
+
+
+def _positive_int():
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = 0
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+        return value
+    return parse
+
+
+def _positive():
+    def parse(text: str) -> float:
+        value = _number(text)
+        if value <= 0:
+            raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
+        return value
+    return parse
+
+
+def _springs(text: str) -> list[str]:
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    bad = [n for n in names if n not in SPRINGS]
+    if bad or not names:
+        raise argparse.ArgumentTypeError(
+            f"expected a comma list of {'|'.join(SPRINGS)}, got {text!r}")
+    return names
+
+
+def add_parser(sub: Any) -> argparse.ArgumentParser:
+    """Add the ``sweep`` subcommand to ``sub`` (what ``add_subparsers`` returned)."""
+    p = sub.add_parser("sweep", help="solve a grid of operating points", description=__doc__,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+
+    def rpm(text: str) -> list[float]:
+        values = parse_values(text, "step")
+        if min(values) <= 0:
+            raise argparse.ArgumentTypeError(f"speeds must be > 0 RPM, got {text!r}")
+        return values
+
+    p.add_argument("--rpm", type=rpm, default=[600.0],
+                   help="mean crank speed(s) in RPM: x, x,y or a:b:step (default 600)")
+    p.add_argument("--theta-init", type=lambda t: parse_values(t, "count"),
+                   default=[3.3], help="initial crank angle(s) in rad: x, x,y or a:b:n "
+                   "(b excluded; default 3.3)")
+    p.add_argument("--spring", type=_springs, default=["adaptive"],
+                   help=f"spring kind(s), comma list of {'|'.join(SPRINGS)} (default adaptive)")
+    p.add_argument("--unit-amplitude", type=_positive(), default=None,
+                   help="amplitude of each adaptive unit in N m (default 10)")
+    p.add_argument("--revolutions", type=_positive(), default=10.0,
+                   help="crank revolutions of the horizon (default 10)")
+    p.add_argument("--starts", type=_positive_int(), default=5,
+                   help="multistart count of a cold point (default 5)")
+    p.add_argument("--torque-limit", type=_positive(), default=20.0,
+                   help="motor torque limit in N m (default 20)")
+    p.add_argument("--jobs", type=_positive_int(), default=1,
+                   help="parallel tasks (default 1)")
+    p.add_argument("--chains", type=_positive_int(), default=None,
+                   help="warm-start chains per spring kind (default: --jobs)")
+    p.add_argument("--guard", action="store_true",
+                   help="re-solve each point from its neighbours' solutions, keep the best")
+    p.add_argument("--out", type=Path, default=Path("."),
+                   help="folder for sweep.csv and sweep.json (default .)")
+    p.add_argument("--cache", type=Path, default=RESULTS,
+                   help="cache folder (default data/results)")
+    p.add_argument("--recompute", action="store_true", help="solve every point again")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+    """Run ``python -m ams sweep`` with parsed ``args`` (errors through ``parser``)."""
+    if args.unit_amplitude is not None and "adaptive" not in args.spring:
+        parser.error("--unit-amplitude applies only to --spring adaptive")
+    if args.out.exists() and not args.out.is_dir():
+        parser.error(f"--out: {str(args.out)!r} is not a folder")
+    unit = 10.0 if args.unit_amplitude is None else args.unit_amplitude
+    kinds = {"none": NoSpring(), "sine": SineSpring(), "prototype": PrototypeSpring(),
+             "adaptive": AdaptiveSpring(unit_amplitude=unit)}
+    try:
+        base = OcpConfig(revolutions=args.revolutions, starts=args.starts,
+                         torque_limit=args.torque_limit)
+        configs = sweep.grid(base, rpm=args.rpm, theta_init=args.theta_init,
+                             springs=[kinds[n] for n in args.spring])
+    except ValueError as exc:
+        parser.error(str(exc))
+    result = sweep.run(configs, jobs=args.jobs, chains=args.chains, guard=args.guard,
+                       recompute=args.recompute, root=args.cache, progress=not args.quiet)
+    print(result.table.format())
+    args.out.mkdir(parents=True, exist_ok=True)
+    csv_path = result.table.to_csv(args.out / "sweep.csv")
+    json_path = result.table.to_json(args.out / "sweep.json")
+    failed = int((~result.table.success).sum())
+    print(f"{len(configs)} points ({result.solved} solved, {len(configs) - result.solved} "
+          f"from the cache, {failed} failed) in {result.wall:.1f} s; wrote {csv_path} and "
+          f"{json_path}")
+    return 0

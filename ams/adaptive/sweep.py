@@ -1,0 +1,228 @@
+"""Sweeps of the co-design OCP over operating points (rpm, theta_init, spring kind,
+fixed design or not): cached per point, warm-started along chains, parallel
+through joblib (so a Dask cluster runs it unchanged), guarded against local optima.
+
+:func:`run` takes any sequence of :class:`~ams.ocp.OcpConfig` (:func:`grid` builds
+the usual ones) and returns a :class:`Sweep`: the summary table
+(:class:`~ams.adaptive.table.SweepTable`) and the per-point results.
+
+* **Cache.** Each point is cached through :func:`ams.repro.cache.get_or_compute` under
+  ``sweep_point`` (a failed point under ``sweep_point_failed``), keyed by its
+  configuration, the setup and the source of the model code and of the sweep's
+  point solver and chains (:mod:`ams.adaptive.points`, :mod:`ams.adaptive.grid`); a re-run
+  solves only the points that are missing, ``recompute=True`` solves all.
+* **Warm starts, deterministic.** The list is cut wherever the spring kind or the
+  fixed-or-free design changes, and each run of points into ``chains`` contiguous
+  chains (:func:`~ams.adaptive.grid.split_chains`). In a chain each point is
+  warm-started from the last solved point before it (``ams.ocp.solve(config,
+  warm_start=...)``); the first point of a chain is solved cold (the multistart).
+  A warm start that fails is retried cold. Which point started which is thus fixed
+  by the grid and ``chains``, never by timing.
+* **Parallel.** Chains are joblib tasks (the OCP's own multistart runs with
+  ``n_jobs=1`` inside a task). Under ``joblib.parallel_config(backend="dask")`` with
+  a ``dask.distributed.Client`` the chains run on the cluster's workers. The cache is
+  read and written by the calling process only.
+* **Guard.** ``guard=True`` re-solves each point warm-started from each neighbour's
+  solution (:func:`~ams.adaptive.grid.neighbours`: the next speed up and down, the next
+  initial angle either side, round the circle when the angles close it) and keeps
+  the lowest cost, repeated while that improves a point (at most ``guard_rounds``
+  rounds). The checks are cached too (``sweep_guard``; an improving solution under
+  ``sweep_guard_point``).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from joblib import Parallel, delayed
+from tqdm import tqdm
+
+from ..core.checks import check_bool, check_instance, check_sequence
+from ..core.params import Setup, setup_or_default
+from ..ocp import OcpConfig, OcpResult, as_dict
+from ..repro import cache
+from . import grid as sweep_grid
+from .grid import chain_tasks, compatible, grid, neighbours, split_chains
+from .points import (
+    MODEL_CODE,
+    FailedPoint,
+    PointStore,
+    SolvedPoint,
+    as_result,
+    guard_solve,
+    run_chain,
+)
+from .table import SweepTable
+
+__all__ = ["GUARD_TOLERANCE", "Sweep", "compatible", "grid", "neighbours", "run",
+           "split_chains"]
+
+#: Relative cost decrease below which a guard re-solve does not replace a point.
+GUARD_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A sweep's outcome: ``configs`` (the grid), ``table`` (one row per point),
+    ``results`` (the kept solution per point, None where it failed), ``solved``
+    (points solved in this run, the rest came from the cache), ``guard_solves``
+    (guard re-solves run in this run), ``wall`` (s, this run)."""
+
+    configs: tuple[OcpConfig, ...]
+    table: SweepTable
+    results: tuple[OcpResult | None, ...]
+    solved: int
+    guard_solves: int
+    wall: float
+
+
+def _check_run_args(configs: Sequence[OcpConfig], jobs: int, n_chains: int | None,
+                    guard_rounds: int) -> None:
+    check_sequence("configs", configs, OcpConfig)
+    if not configs or not all(isinstance(c, OcpConfig) for c in configs):
+        raise ValueError(f"configs must be a non-empty sequence of OcpConfig, got {configs!r}")
+    for name, value in (("jobs", jobs), ("chains", n_chains), ("guard_rounds", guard_rounds)):
+        if value is None and name == "chains":
+            continue
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+
+
+def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
+        chains: int | None = None, guard: bool = False, guard_rounds: int = 3,
+        recompute: bool = False, root: Path = cache.RESULTS, compile: bool = True,
+        progress: bool = True) -> Sweep:
+    """Solve every point of ``configs`` (see the module docstring) and return the
+    :class:`Sweep`. ``jobs``: parallel joblib tasks (the active
+    ``joblib.parallel_config`` backend, e.g. Dask, runs them); ``chains``: warm-start
+    chains per spring kind (default ``jobs``; the results depend on it, never on
+    timing);
+    ``guard``: re-solve each point from its neighbours' solutions and keep the best;
+    ``recompute``: ignore cached points; ``root``: the cache folder."""
+    if setup is not None:
+        check_instance("setup", setup, Setup)
+    check_bool("guard", guard)
+    check_bool("recompute", recompute)
+    check_instance("root", root, (str, Path))
+    _check_run_args(configs, jobs, chains, guard_rounds)
+    t_start = time.perf_counter()
+    configs = tuple(configs)
+    s = setup_or_default(setup)
+    store = PointStore(s, Path(root), (*MODEL_CODE, sweep_grid))
+    records = [None if recompute else store.point(c) for c in configs]
+    cached = [r is not None for r in records]
+    solved_ok = [isinstance(r, SolvedPoint) for r in records]
+    tasks = [(None if seed is None else records[seed], [(i, configs[i], records[i]) for i in todo])
+             for seed, todo in chain_tasks(configs, solved_ok, [r is None for r in records],
+                                           chains or jobs)]
+    bar = tqdm(total=len(configs), desc="sweep points", disable=not progress,
+               initial=sum(cached))
+    solved = 0
+    parallel = Parallel(n_jobs=jobs, return_as="generator_unordered")
+    for out in parallel(delayed(run_chain)(seed, items, s, compile) for seed, items in tasks):
+        for i, record in out:
+            store.save_point(configs[i], record)
+            records[i] = record
+            solved += 1
+        bar.update(len(out))
+    bar.close()
+    kept, sources, gains, guard_solves = list(records), [-1] * len(configs), [0.0] * len(
+        configs), 0
+    if guard:
+        guard_solves = _guard(configs, kept, sources, gains, store, jobs, guard_rounds,
+                              compile, progress, recompute)
+    table = _table(configs, kept, cached, sources, gains)
+    results = tuple(as_result(r) if isinstance(r, SolvedPoint) else None for r in kept)
+    return Sweep(configs=configs, table=table, results=results, solved=solved,
+                 guard_solves=guard_solves, wall=time.perf_counter() - t_start)
+
+
+def _guard(configs, kept, sources, gains, store, jobs, rounds, compile, progress,
+           recompute) -> int:
+    """Guard rounds (in place on ``kept``, ``sources``, ``gains``); returns the number
+    of re-solves run."""
+    changed = set(range(len(configs)))
+    near = neighbours(configs)
+    done = 0
+    for _ in range(rounds):
+        pairs = [(i, j) for i in range(len(configs)) for j in near[i]
+                 if j in changed and isinstance(kept[j], SolvedPoint)]
+        if not pairs:
+            break
+        checks: dict = {}
+        todo = []
+        for i, j in pairs:
+            base = kept[i] if isinstance(kept[i], SolvedPoint) else None
+            inputs = store.guard_inputs(configs[i], kept[j], base)
+            check, better = (None, None) if recompute else store.guard(inputs)
+            if check is None:
+                todo.append((i, j, inputs))
+            else:
+                checks[(i, j)] = (check, better)
+        parallel = Parallel(n_jobs=jobs, return_as="generator")
+        outs = tqdm(parallel(delayed(guard_solve)(configs[i], kept[j], store.setup, compile)
+                             for i, j, _ in todo),
+                    total=len(todo), desc="guard re-solves", disable=not progress or not todo)
+        for (i, j, inputs), (check, candidate) in zip(todo, outs, strict=True):
+            base = kept[i] if isinstance(kept[i], SolvedPoint) else None
+            better = candidate if _improves(candidate, base) else None
+            store.save_guard(inputs, check, better)
+            checks[(i, j)] = (check, better)
+        done += len(todo)
+        snapshot = list(kept)
+        changed = set()
+        for (i, j), (_, better) in sorted(checks.items()):
+            if better is not None and _improves(better, kept[i]):
+                base = snapshot[i]
+                gains[i] = float("nan") if not isinstance(base, SolvedPoint) else (
+                    (base.cost - better.cost) / abs(base.cost))
+                kept[i], sources[i] = better, j
+                changed.add(i)
+        if not changed:
+            break
+    return done
+
+
+def _improves(candidate: SolvedPoint | None, base: SolvedPoint | FailedPoint | None) -> bool:
+    if candidate is None:
+        return False
+    if not isinstance(base, SolvedPoint):
+        return True
+    return candidate.cost < base.cost - GUARD_TOLERANCE * abs(base.cost)
+
+
+def _key(config_dict: dict) -> str:
+    return json.dumps(cache.canonical(config_dict), sort_keys=True)
+
+
+def _table(configs, kept, cached, sources, gains) -> SweepTable:
+    index = {_key(as_dict(c)): i for i, c in enumerate(configs)}
+    rows = []
+    for i, (config, record) in enumerate(zip(configs, kept, strict=True)):
+        row = {"rpm": float(config.rpm), "theta_init": float(config.theta_init),
+               "spring": config.spring.name, "fixed_design": config.design is not None,
+               "intervals": int(config.n), "torque_limit": float(config.torque_limit),
+               "cached": bool(cached[i]), "guard_source": int(sources[i]),
+               "guard_gain": float(gains[i]), "wall": float(record.wall),
+               "cpu": float(record.cpu)}
+        if isinstance(record, SolvedPoint):
+            warm = -1 if record.warm_from is None else index.get(_key(record.warm_from), -2)
+            row.update(status=record.status, success=True, message="",
+                       rms=record.rms, peak=record.peak, energy=record.energy,
+                       energy_mechanical=record.energy_mechanical,
+                       energy_electrical=record.energy_electrical, cost=record.cost,
+                       amplitude=record.amplitude, phase=record.phase,
+                       design=[float(x) for x in record.design],
+                       iterations=int(record.total_iterations), warm_source=warm)
+        else:
+            nan = float("nan")
+            row.update(status=record.status, success=False, message=record.message,
+                       rms=nan, peak=nan, energy=nan, energy_mechanical=nan,
+                       energy_electrical=nan, cost=nan, amplitude=nan, phase=nan,
+                       design=[nan] * config.spring.n_design, iterations=0, warm_source=-1)
+        rows.append(row)
+    return SweepTable.from_rows(rows)

@@ -1,0 +1,159 @@
+"""A general one-degree-of-freedom periodic load on the drive shaft (the machine
+design tool's mechanism), and smooth Coulomb friction.
+
+A reciprocating machine driven by one shaft (a slider-crank press, a cam follower,
+a four-bar) reduces, with its kinematics eliminated, to what the shaft feels over
+one of its revolutions at shaft angle ``theta`` (rad):
+
+* the reflected inertia ``J(theta)`` in kg m^2 (the load's kinetic energy is
+  ``J(theta) omega^2 / 2``),
+* a process torque ``T_load(theta)`` in N m, exerted by the load on the shaft,
+  positive in the sense of rotation (a press's forming force gives a negative pulse),
+* a reflected viscous friction ``c(theta)`` in N m s/rad.
+
+Lagrange's equation of the shaft then holds the term ``-J'(theta) omega^2 / 2``
+(the reduced drivetrain model, :func:`ams.drivetrain.model.reduced_terms`); for the
+four-bar ``J = J_l r^2`` and it is the paper's ``-J_l r r' omega^2``.
+
+:class:`TableLoad` holds the three quantities sampled on a uniform grid
+``theta_k = 2 pi k / n`` (k = 0..n-1); :func:`evaluate` is its truncated Fourier
+series with ``harmonics`` terms (the least-squares fit on the grid, exact
+periodicity, and ``J'`` differentiated from the same series), written once for
+numpy and CasADi (the cosines and sines of k theta by the Chebyshev recurrence,
+two trigonometric calls per evaluation). SI units, angles in rad.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import backend as bk
+from .checks import ArgumentTypeError, check_finite, check_instance, check_integer, check_number
+
+__all__ = ["Coulomb", "LoadTerms", "MIN_SAMPLES", "TableLoad", "coulomb_torque",
+           "evaluate", "fourier_coefficients", "grid"]
+
+#: Fewest samples of one revolution a table may have.
+MIN_SAMPLES = 16
+
+
+def grid(n: int) -> np.ndarray:
+    """The table's shaft angles ``2 pi k / n``, k = 0..n-1 (rad)."""
+    n = check_integer("n (samples)", n, low=1, high=10**7)
+    return 2 * np.pi * np.arange(n) / n
+
+
+@dataclass(frozen=True)
+class TableLoad:
+    """A periodic load over one shaft revolution on the grid :func:`grid`: ``inertia``
+    J (kg m^2, >= 0; a slider's is 0 at its dead centres), ``torque`` T_load (N m),
+    ``damping`` c (N m s/rad, >= 0), each a tuple of n samples; ``harmonics`` of the
+    Fourier fit (1 <= harmonics < n/2)."""
+
+    inertia: tuple[float, ...]
+    torque: tuple[float, ...]
+    damping: tuple[float, ...]
+    harmonics: int
+
+    def __post_init__(self) -> None:
+        for name in ("inertia", "torque", "damping"):
+            value = getattr(self, name)
+            if not isinstance(value, tuple | list | np.ndarray):
+                raise ArgumentTypeError(f"table {name} must be a tuple of samples, got {value!r}")
+        n = len(self.inertia)
+        if n < MIN_SAMPLES:
+            raise ValueError(f"table: inertia has {n} samples, need at least {MIN_SAMPLES} "
+                             "over one revolution")
+        for name in ("torque", "damping"):
+            if len(getattr(self, name)) != n:
+                raise ValueError(f"table: {name} has {len(getattr(self, name))} samples, "
+                                 f"inertia has {n}")
+        check_finite(self.inertia, "table inertia (kg m^2)", non_negative=True)
+        check_finite(self.torque, "table torque (N m)")
+        check_finite(self.damping, "table damping (N m s/rad)", non_negative=True)
+        check_integer("harmonics", self.harmonics, 1, (n - 1) // 2)
+
+    @property
+    def samples(self) -> int:
+        """Number of samples n."""
+        return len(self.inertia)
+
+
+@dataclass(frozen=True)
+class Coulomb:
+    """Smooth Coulomb friction on the drive shaft, ``-torque tanh(omega / speed)``:
+    ``torque`` in N m (>= 0), ``speed`` the smoothing speed in rad/s (> 0)."""
+
+    torque: float
+    speed: float
+
+    def __post_init__(self) -> None:
+        check_number("coulomb torque (N m)", self.torque, allow_zero=True)
+        check_number("coulomb speed (rad/s)", self.speed)
+
+
+def coulomb_torque(omega: Any, friction: Coulomb | None) -> Any:
+    """Friction torque on the shaft in N m at speed omega (rad/s): ``-T_c tanh(omega /
+    omega_s)`` (0 if ``friction`` is None)."""
+    if friction is not None:
+        check_instance("friction", friction, Coulomb)
+    if not bk.is_symbolic(omega):
+        omega = check_finite(omega, "omega (rad/s)")
+    if friction is None:
+        return 0.0 * omega
+    return -friction.torque * bk.tanh(omega / friction.speed)
+
+
+@dataclass(frozen=True)
+class LoadTerms:
+    """The load at some shaft angles: ``inertia`` J (kg m^2), ``slope`` dJ/dtheta
+    (kg m^2/rad), ``torque`` T_load (N m), ``damping`` c (N m s/rad)."""
+
+    inertia: Any
+    slope: Any
+    torque: Any
+    damping: Any
+
+
+def fourier_coefficients(samples: Any, harmonics: int) -> tuple[float, np.ndarray, np.ndarray]:
+    """``(a0, a, b)`` of ``a0 + sum_k a_k cos(k theta) + b_k sin(k theta)``, k = 1..
+    harmonics, fitted by least squares to samples on :func:`grid` (the truncated DFT;
+    the coefficients have the samples' unit, theta in rad)."""
+    samples = check_finite(samples, "samples")
+    if samples.ndim != 1 or samples.size < 3:
+        raise ValueError(f"samples must be a vector of at least 3 values, got shape "
+                         f"{samples.shape}")
+    harmonics = check_integer("harmonics", harmonics, 1, (samples.size - 1) // 2)
+    y = np.asarray(samples, dtype=float)
+    c = np.fft.rfft(y) / y.size
+    return float(c[0].real), 2 * c[1:harmonics + 1].real, -2 * c[1:harmonics + 1].imag
+
+
+def _series(theta: Any, coefficients: list[tuple[float, np.ndarray, np.ndarray]]
+            ) -> list[tuple[Any, Any]]:
+    """Value and derivative (per rad) at theta of each Fourier series."""
+    c1, s1 = bk.cos(theta), bk.sin(theta)
+    m = coefficients[0][1].size
+    out = [[a0 + 0.0 * theta, 0.0 * theta] for a0, _, _ in coefficients]
+    c_prev, s_prev, c_k, s_k = 1.0 + 0.0 * theta, 0.0 * theta, c1, s1
+    for k in range(1, m + 1):
+        for (_, a, b), acc in zip(coefficients, out, strict=True):
+            acc[0] = acc[0] + a[k - 1] * c_k + b[k - 1] * s_k
+            acc[1] = acc[1] + k * (b[k - 1] * c_k - a[k - 1] * s_k)
+        c_prev, s_prev, c_k, s_k = c_k, s_k, 2 * c1 * c_k - c_prev, 2 * c1 * s_k - s_prev
+    return [(v, d) for v, d in out]
+
+
+def evaluate(table: TableLoad, theta: Any) -> LoadTerms:
+    """J, dJ/dtheta, T_load and c of the table's Fourier fit at shaft angle theta (rad;
+    numpy array or CasADi symbol)."""
+    check_instance("table", table, TableLoad)
+    if not bk.is_symbolic(theta):
+        theta = check_finite(theta, "theta (rad)")
+    m = table.harmonics
+    coefs = [fourier_coefficients(v, m) for v in (table.inertia, table.torque, table.damping)]
+    (j, dj), (t, _), (c, _) = _series(theta, coefs)
+    return LoadTerms(inertia=j, slope=dj, torque=t, damping=c)
