@@ -78,8 +78,11 @@ test: $(STAMP)
 	$(PY) -m ruff check ams tests bench
 	$(PY) -m pytest
 
+# Style, the import layers of pyproject.toml ([tool.importlinter]) and the types.
 lint: $(STAMP)
 	$(PY) -m ruff check ams tests bench
+	$(VENV)/bin/lint-imports
+	$(PY) -m mypy ams
 
 # Compute the cached results in data/results that are missing or stale (with progress
 # bars); reproduce-all recomputes every one from scratch (a result whose numbers did not

@@ -59,7 +59,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "sweep":
         return sweep_cli.run_command(args, p_sw)
     if args.command == "design":
-        return design_cli.run_command(args, p_de)
+        from .results import component_design  # the FE-designed unit the report scales
+
+        return design_cli.run_command(args, p_de, fe_unit=component_design.fe_unit)
     if args.command == "reproduce":
         try:
             reproduce(args.modules, everything=args.everything)

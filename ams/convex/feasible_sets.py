@@ -130,7 +130,7 @@ def _check_orders(orders: tuple[int, ...]) -> tuple[int, ...]:
 def coefficient_basis(theta: np.ndarray, orders: tuple[int, ...]) -> np.ndarray:
     """Matrix B (len(theta), 2 len(orders)) with ``T(theta) = B c``: columns
     ``sin(n theta), cos(n theta)`` per order (theta in rad)."""
-    theta = check_finite(theta, "theta (rad)")
+    theta = check_finite("theta (rad)", theta)
     orders = _check_orders(orders)
     th = np.asarray(theta, dtype=float)[:, None]
     n = np.asarray(orders, dtype=float)[None, :]
@@ -219,7 +219,7 @@ def recover(c: np.ndarray, sset: SpringSet, weight: np.ndarray | None = None
     check_instance("sset", sset, SpringSet)
     c = check_vector("c (N m)", c, size=sset.size, min_size=0)
     if weight is not None:
-        weight = check_finite(weight, "weight")
+        weight = check_finite("weight", weight)
         if weight.shape != (sset.size, sset.size):
             raise ValueError(f"weight must be {sset.size} x {sset.size}, got {weight.shape}")
     c = np.asarray(c, dtype=float)

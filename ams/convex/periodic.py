@@ -106,7 +106,7 @@ class PeriodicConfig:
         for name, low, high in (("revolutions", 1, 1000), ("points", 8, MAX_INTERVALS),
                                 ("starts", 1, 1000)):
             check_integer(name, getattr(self, name), low, high)
-        if self.design is not None and check_finite(self.design, "design").shape != (2,):
+        if self.design is not None and check_finite("design", self.design).shape != (2,):
             raise ValueError(f"design must be None or 2 numbers, got {self.design!r}")
         inertia = 0.0 if self.spring_inertia is None else self.spring_inertia
         check_number("spring_inertia (kg m^2)", inertia, allow_zero=True)
@@ -175,7 +175,7 @@ def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direc
     and ``C = c_c + c_l r^2`` (N m s/rad); numpy or CasADi."""
     s = setup_or_default(setup)
     if not bk.is_symbolic(theta, theta_init, inertia):
-        theta = check_finite(theta, "theta (rad)")
+        theta = check_finite("theta (rad)", theta)
         check_number("theta_init (rad)", theta_init, positive=False)
         check_number("inertia (kg m^2)", inertia, allow_zero=True)
     check_choice("direction", direction, (1, -1))
@@ -192,7 +192,7 @@ def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direc
 def resultant(design: np.ndarray, spring: SpringKind) -> tuple[float, float]:
     """Amplitude (N m) and phase (rad, one period) of the spring's main order."""
     check_instance("spring", spring, KINDS_TUPLE)
-    if check_finite(design, "design").shape != (spring.n_design,):
+    if check_finite("design", design).shape != (spring.n_design,):
         raise ValueError(f"design must have {spring.n_design} entries, got {design!r}")
     return spring.resultant(np.asarray(design, float))
 

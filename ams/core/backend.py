@@ -67,5 +67,5 @@ def where(condition: Any, if_true: Any, if_false: Any) -> Any:
 
 def _finite(x: Any, name: str, non_negative: bool = False) -> Any:
     """``x`` itself, after checking that its numbers are finite (and non-negative)."""
-    check_finite(x, name, non_negative)
+    check_finite(name, x, non_negative)
     return x

@@ -1,5 +1,6 @@
-"""Argument checks shared by the public functions: each raises an error that names the
-parameter, its value and what was expected, before any work is done.
+"""Argument checks of the functions a user calls: each raises an error that names the
+parameter, its value and what was expected, before any work is done. Every check takes
+``(name, value, ...)`` in that order.
 
 Numbers outside their domain (not finite, wrong sign, out of range, not an integer)
 raise ``ValueError``; a value of the wrong type raises :class:`ArgumentTypeError`, which
@@ -32,7 +33,7 @@ def _show(value: Any) -> str:
     return text if len(text) <= 80 else text[:77] + "..."
 
 
-def check_finite(value: Any, name: str, non_negative: bool = False) -> np.ndarray:
+def check_finite(name: str, value: Any, non_negative: bool = False) -> np.ndarray:
     """``value`` (a number or an array of numbers) as a float array; ``TypeError`` if it
     is not numeric, ``ValueError`` if an entry is not finite (or negative, when
     ``non_negative``)."""
@@ -114,7 +115,7 @@ def check_vector(name: str, value: Any, size: int | None = None, min_size: int =
     """``value`` as a finite 1-D float array (of ``size`` entries, if given, else at
     least ``min_size``); errors as :func:`check_finite`, and ``ValueError`` naming the
     shape expected."""
-    arr = check_finite(value, name, non_negative)
+    arr = check_finite(name, value, non_negative)
     if arr.ndim != 1 or (size is not None and arr.size != size) or arr.size < min_size:
         want = f"{size} entries" if size is not None else f"at least {min_size} entries"
         raise ValueError(f"{name} must be a vector of {want}, got shape {arr.shape}")

@@ -71,9 +71,9 @@ class TableLoad:
             if len(getattr(self, name)) != n:
                 raise ValueError(f"table: {name} has {len(getattr(self, name))} samples, "
                                  f"inertia has {n}")
-        check_finite(self.inertia, "table inertia (kg m^2)", non_negative=True)
-        check_finite(self.torque, "table torque (N m)")
-        check_finite(self.damping, "table damping (N m s/rad)", non_negative=True)
+        check_finite("table inertia (kg m^2)", self.inertia, non_negative=True)
+        check_finite("table torque (N m)", self.torque)
+        check_finite("table damping (N m s/rad)", self.damping, non_negative=True)
         check_integer("harmonics", self.harmonics, 1, (n - 1) // 2)
 
     @property
@@ -101,7 +101,7 @@ def coulomb_torque(omega: Any, friction: Coulomb | None) -> Any:
     if friction is not None:
         check_instance("friction", friction, Coulomb)
     if not bk.is_symbolic(omega):
-        omega = check_finite(omega, "omega (rad/s)")
+        omega = check_finite("omega (rad/s)", omega)
     if friction is None:
         return 0.0 * omega
     return -friction.torque * bk.tanh(omega / friction.speed)
@@ -122,7 +122,7 @@ def fourier_coefficients(samples: Any, harmonics: int) -> tuple[float, np.ndarra
     """``(a0, a, b)`` of ``a0 + sum_k a_k cos(k theta) + b_k sin(k theta)``, k = 1..
     harmonics, fitted by least squares to samples on :func:`grid` (the truncated DFT;
     the coefficients have the samples' unit, theta in rad)."""
-    samples = check_finite(samples, "samples")
+    samples = check_finite("samples", samples)
     if samples.ndim != 1 or samples.size < 3:
         raise ValueError(f"samples must be a vector of at least 3 values, got shape "
                          f"{samples.shape}")
@@ -152,7 +152,7 @@ def evaluate(table: TableLoad, theta: Any) -> LoadTerms:
     numpy array or CasADi symbol)."""
     check_instance("table", table, TableLoad)
     if not bk.is_symbolic(theta):
-        theta = check_finite(theta, "theta (rad)")
+        theta = check_finite("theta (rad)", theta)
     m = table.harmonics
     coefs = [fourier_coefficients(v, m) for v in (table.inertia, table.torque, table.damping)]
     (j, dj), (t, _), (c, _) = _series(theta, coefs)

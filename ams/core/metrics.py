@@ -19,7 +19,7 @@ OMEGA_SAMPLES = ("left", "mean")
 
 
 def _samples(values: np.ndarray, name: str) -> np.ndarray:
-    arr = check_finite(values, name)
+    arr = check_finite(name, values)
     if arr.size == 0:
         raise ValueError(f"{name} has no samples")
     return arr

@@ -102,13 +102,13 @@ def _check_inputs(stage: ca.Function, index: np.ndarray, n_w: int, data: np.ndar
     n_w, n_par = check_integer("n_w", n_w, 1, 10**8), check_integer("n_par", n_par, 0, 10**6)
     if n_par != stage.size1_in(2):
         raise ValueError(f"n_par = {n_par} must be the stage's parameter count {stage.size1_in(2)}")
-    raw = check_finite(index, "index")
+    raw = check_finite("index", index)
     index = raw.astype(int)
     if index.ndim != 2 or index.size == 0 or np.any(index != raw) or index.min() < 0 \
             or index.max() >= n_w or index.shape[1] != stage.size1_in(0):
         raise ValueError(f"index must be an (N, {stage.size1_in(0)}) array of integers in "
                          f"[0, n_w = {n_w}), got {index.shape} entries {raw.ravel()[:4]}...")
-    check_finite(data, "data")
+    check_finite("data", data)
     return index, n_w, n_par
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -35,9 +36,10 @@ def add_parser(sub: Any) -> argparse.ArgumentParser:
     return p
 
 
-def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
+def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser,
+                fe_unit: Callable[[float], tuple[float, float]] | None = None) -> int:
     """Run ``python -m ams design`` with parsed ``args``; returns the exit status (no
-    units)."""
+    units). ``fe_unit`` sizes an FE-designed unit (see :func:`ams.design.run.run_design`)."""
     if args.jobs < 1:
         parser.error(f"--jobs must be an integer >= 1, got {args.jobs!r}")
     try:
@@ -48,7 +50,8 @@ def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser) -> in
     out = args.out or args.machine.resolve().parent / f"design_{args.machine.stem}"
     if out.exists() and not out.is_dir():
         parser.error(f"--out: {str(out)!r} is not a folder")
-    result, _ = run_design(machine, jobs=args.jobs, root=out / "cache", progress=not args.quiet)
+    result, _ = run_design(machine, jobs=args.jobs, root=out / "cache", progress=not args.quiet,
+                           fe_unit=fe_unit)
     paths = write_report(machine, result, out)
     print(f"report: {paths['html']} (also {paths['md'].name}, {paths['csv'].name}, "
           f"{paths['json'].name})")

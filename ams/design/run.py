@@ -20,6 +20,7 @@ SI units, angles in rad.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,7 +38,7 @@ from ..springs import models as springs
 from ..springs.kinds import NoSpring, SineSpring
 from .machine import Machine, configs
 
-__all__ = ["CASES", "REPAIR", "DesignRun", "fe_unit", "failures", "run_design"]
+__all__ = ["CASES", "REPAIR", "DesignRun", "failures", "run_design"]
 
 #: The three cases of a design run.
 CASES = ("none", "sine", "adaptive")
@@ -113,22 +114,6 @@ class DesignRun:
     adaptive_torque: np.ndarray
 
 
-def fe_unit(amplitude: float) -> tuple[float, float]:
-    """(axial length in m, rotor inertia in kg m^2) of one unit of ``amplitude`` N m
-    scaled by Eq. 12 from the cached FE design of the 10 N m unit; NaNs if that
-    design is not in the cache (nothing is computed)."""
-    try:
-        from ..results import component_design as cd
-
-        with cache.load_only():
-            run = cd.design()
-            inertia = cd.rotor_inertia(run)["fe_design"]
-    except Exception:  # noqa: BLE001 - any missing piece means "not available"
-        return float("nan"), float("nan")
-    scale = amplitude / cd.AMPLITUDE
-    return float(run.length * scale), float(inertia * scale)
-
-
 def _load_curves(machine: Machine) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     theta = np.linspace(0, 2 * np.pi, 721)
     s = machine.setup
@@ -196,9 +181,13 @@ def _from_sine(machine: Machine, kind, adaptive: list, sine: list, root: Path) -
 
 
 def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "design",
-               progress: bool = True) -> tuple[DesignRun, dict[str, list[OcpResult | None]]]:
+               progress: bool = True, fe_unit: Callable[[float], tuple[float, float]] | None = None,
+               ) -> tuple[DesignRun, dict[str, list[OcpResult | None]]]:
     """Run the design of ``machine`` (see the module docstring); points are cached under
-    ``root``. Returns the :class:`DesignRun` and the kept OCP results per case."""
+    ``root``. ``fe_unit(amplitude)`` gives (axial length in m, rotor inertia in kg m^2) of
+    one FE-designed unit of that amplitude (N m), for example scaled by Eq. 12 from the
+    component design (:func:`ams.results.component_design.fe_unit`); without it both are
+    NaN. Returns the :class:`DesignRun` and the kept OCP results per case."""
     order = machine.order
     run = {}
     for case, kind in (("none", NoSpring(order)), ("sine", SineSpring(order))):
@@ -244,7 +233,8 @@ def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "de
                           for s, t in zip(saving, cycle, strict=True)])
     design = [np.asarray(r.design) if r is not None else np.full(2, np.nan)
               for r in res["adaptive"]]
-    fe_len, fe_j = fe_unit(amp) if machine.adaptive else (float("nan"), float("nan"))
+    fe_len, fe_j = (fe_unit(amp) if machine.adaptive and fe_unit is not None
+                    else (float("nan"), float("nan")))
     angle, j_load, t_load = _load_curves(machine)
     ok_all = out["none_success"] & out["adaptive_success"]
     show = int(np.argmax(ok_all)) if np.any(ok_all) else 0

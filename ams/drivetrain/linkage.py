@@ -62,7 +62,7 @@ def check_crank_rocker(linkage: Linkage) -> None:
     a, b, c, d = (linkage.crank_length, linkage.coupler_length,
                   linkage.rocker_length, linkage.ground_length)
     names = (f"crank {a} m, coupler {b} m, rocker {c} m, ground {d} m")
-    check_finite((a, b, c, d), f"link lengths ({names})")
+    check_finite(f"link lengths ({names})", (a, b, c, d))
     lengths = sorted((a, b, c, d))
     if min(lengths) <= 0:
         raise ValueError(f"link lengths must be positive: {names}")
@@ -88,7 +88,7 @@ def _check_branch(branch: int) -> int:
 
 
 def _as_angle(theta: Any) -> Any:
-    return theta if bk.is_symbolic(theta) else check_finite(theta, "theta (rad)")
+    return theta if bk.is_symbolic(theta) else check_finite("theta (rad)", theta)
 
 
 def _acos(x: Any) -> Any:

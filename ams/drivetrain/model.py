@@ -396,7 +396,7 @@ def _numbers(name: str, value: Any, size: int | None = None) -> Any:
         return value
     if isinstance(value, list | tuple) and any(isinstance(v, bool) for v in value):
         raise ArgumentTypeError(f"{name} must be numbers, got {value!r}")
-    arr = check_finite(value, name)
+    arr = check_finite(name, value)
     if size is not None and arr.shape[:1] != (size,):
         raise ValueError(f"{name} must have {size} entries, got {value!r}")
     return arr

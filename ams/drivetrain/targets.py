@@ -26,7 +26,7 @@ def slider_crank_position(theta, crank: float, rod: float) -> np.ndarray:
     check_number("rod (m)", rod)
     if not (0 < crank < rod):
         raise ValueError(f"a slider-crank needs 0 < crank < rod, got crank={crank}, rod={rod}")
-    theta = check_finite(theta, "theta (rad)")
+    theta = check_finite("theta (rad)", theta)
     return crank * np.cos(theta) + np.sqrt(rod**2 - (crank * np.sin(theta)) ** 2)
 
 
@@ -81,7 +81,7 @@ def fourbar_load_torque(theta, speed: float, setup=None, branch: int = 1,
         raise ArgumentTypeError(f"setup must be a params.Setup, got {setup!r}")
     check_number("speed (rad/s)", speed, positive=False)
     check_crank_rocker(setup.linkage)
-    k = kinematics(check_finite(theta, "theta (rad)"), setup.linkage, branch)
+    k = kinematics(check_finite("theta (rad)", theta), setup.linkage, branch)
     torque = setup.load.inertia * k.ratio * k.ratio_slope * speed**2
     if damping:
         torque = torque + setup.load.damping * k.ratio**2 * speed

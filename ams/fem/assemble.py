@@ -42,7 +42,7 @@ def _check_index(name: str, value: np.ndarray, size: int, low: int = 0) -> np.nd
 
 
 def _check_grad(area: np.ndarray, grad: np.ndarray) -> np.ndarray:
-    grad = check_finite(grad, "grad (1/m)")
+    grad = check_finite("grad (1/m)", grad)
     if area.ndim != 1 or grad.shape != (area.size, 2, 3):
         raise ValueError(f"area must be (n,) and grad (n, 2, 3), got {area.shape} and "
                          f"{grad.shape}")
@@ -56,7 +56,7 @@ def gradients(xy: np.ndarray, tri: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     (n,) and ``grad`` (n, 2, 3) with ``grad[e, :, i]`` the gradient of the hat function of
     local node ``i``.
     """
-    xy = check_finite(xy, "xy (m)")
+    xy = check_finite("xy (m)", xy)
     if xy.ndim != 2 or xy.shape[1] != 2:
         raise ValueError(f"xy must be an (n, 2) array of node positions, got shape {xy.shape}")
     tri = _check_index("tri", tri, xy.shape[0])
@@ -74,7 +74,7 @@ def gradients(xy: np.ndarray, tri: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def local_stiffness(area: np.ndarray, grad: np.ndarray) -> np.ndarray:
     """Element matrices ``area * G^T G`` (n, 3, 3), dimensionless (multiply by ``nu``)."""
-    area = check_finite(area, "area (m^2)", non_negative=True)
+    area = check_finite("area (m^2)", area, non_negative=True)
     grad = _check_grad(area, grad)
     return area[:, None, None] * np.einsum("eki,ekj->eij", grad, grad)
 
@@ -84,11 +84,11 @@ def magnet_load(area: np.ndarray, grad: np.ndarray, nu: np.ndarray, br: np.ndarr
 
     ``br`` (n, 2) is the element's mean remanence vector (T), ``nu`` (n,) its reluctivity.
     """
-    area = check_finite(area, "area (m^2)", non_negative=True)
-    grad = check_finite(grad, "grad (1/m)")
+    area = check_finite("area (m^2)", area, non_negative=True)
+    grad = check_finite("grad (1/m)", grad)
     grad = _check_grad(area, grad)
-    nu = check_finite(nu, "nu (m/H)", non_negative=True)
-    br = check_finite(br, "br (T)")
+    nu = check_finite("nu (m/H)", nu, non_negative=True)
+    br = check_finite("br (T)", br)
     if nu.shape != area.shape or br.shape != (area.size, 2):
         raise ValueError(f"nu must be ({area.size},) and br ({area.size}, 2), got {nu.shape} "
                          f"and {br.shape}")
@@ -141,7 +141,7 @@ def scatter(dofs: np.ndarray, fe: np.ndarray, n_dof: int) -> np.ndarray:
     result has the units of ``fe`` (A for loads and residuals)."""
     n_dof = check_integer("n_dof", n_dof, low=1, high=10**9)
     dofs = _check_index("dofs", dofs, n_dof, low=-1)
-    fe = check_finite(fe, "fe")
+    fe = check_finite("fe", fe)
     if fe.shape != dofs.shape:
         raise ValueError(f"fe must have the shape {dofs.shape} of dofs, got {fe.shape}")
     d = dofs.reshape(-1)

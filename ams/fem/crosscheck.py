@@ -52,7 +52,7 @@ MIDPOINTS = (np.array([[0.5, 0.5, 0.0], [0.0, 0.5, 0.5]]), np.full(3, 1.0 / 6.0)
 
 
 def _check_points(name: str, value: np.ndarray) -> np.ndarray:
-    arr = check_finite(value, f"{name} (m)")
+    arr = check_finite(f"{name} (m)", value)
     if arr.ndim < 2 or arr.shape[0] != 2:
         raise ValueError(f"{name} must be a (2, n, ...) array of points, got shape {arr.shape}")
     return arr
@@ -133,9 +133,9 @@ def skfem_problem(mesh: PolarMesh, k: int) -> tuple[sp.csr_matrix, np.ndarray, n
 def rel_diff(a, b) -> float:
     """``max |a - b| / max |b|`` (-) for dense or sparse arrays."""
     if not hasattr(a, "toarray"):
-        a = check_finite(a, "a")
+        a = check_finite("a", a)
     if not hasattr(b, "toarray"):
-        b = check_finite(b, "b")
+        b = check_finite("b", b)
         if not np.any(b):
             raise ValueError("b must not be all zero (it scales the difference)")
     d = a - b
@@ -163,7 +163,7 @@ def crosscheck(model: Model, angles: tuple[float, ...]) -> list[Crosscheck]:
     """Assemble and solve ``model`` (linear materials) with ``ams`` and with scikit-fem at
     each rotor angle in ``angles`` (rad, whole cells) and compare (see the module text)."""
     check_instance("model", model, Model)
-    angles = tuple(check_finite(angles, "angles (rad)").ravel())
+    angles = tuple(check_finite("angles (rad)", angles).ravel())
     if model.nonlinear:
         raise ValueError("crosscheck: model has B-H iron; expected linear materials only")
     mesh = model.mesh

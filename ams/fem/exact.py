@@ -108,7 +108,7 @@ def source_coefficients(mags: tuple[Magnet, ...], k: np.ndarray) -> tuple[np.nda
     exponentials.
     """
     check_sequence("mags", mags, Magnet, min_size=0)
-    k = check_finite(k, "k (harmonic orders)")
+    k = check_finite("k (harmonic orders)", k)
     br = np.zeros(k.shape, dtype=complex)
     bt = np.zeros(k.shape, dtype=complex)
     for m in mags:
@@ -150,9 +150,9 @@ def _particular(k: np.ndarray, s: np.ndarray, r: float | np.ndarray):
 def solve_harmonics(radii: np.ndarray, mu_r: np.ndarray, br_k: np.ndarray, bt_k: np.ndarray,
                     k: np.ndarray) -> HarmonicSolution:
     """Solve the interface system for harmonics ``k >= 1`` (K,), sources (K, m) in T."""
-    radii = check_finite(radii, "radii (m)", non_negative=True)
-    mu_r = check_finite(mu_r, "mu_r (-)")
-    k = check_finite(k, "k (harmonic orders)")
+    radii = check_finite("radii (m)", radii, non_negative=True)
+    mu_r = check_finite("mu_r (-)", mu_r)
+    k = check_finite("k (harmonic orders)", k)
     if np.any(mu_r <= 0):
         raise ValueError(f"mu_r must be positive, got {mu_r!r}")
     if radii.ndim != 1 or radii.size < 2 or radii[0] <= 0 or np.any(np.diff(radii) <= 0) \
@@ -252,7 +252,7 @@ def exact_torque(exact: ExactSpring, angles: np.ndarray, radius: float | None = 
     """Exact torque on the rotor (N m/m) at rotor ``angles`` (rad), from the Maxwell stress
     on the circle ``radius`` (m; default mid air gap)."""
     check_instance("exact", exact, ExactSpring)
-    angles = check_finite(angles, "angles (rad)")
+    angles = check_finite("angles (rad)", angles)
     if radius is not None:
         check_number("radius (m)", radius)
     g1, g2 = exact.geometry.gap
@@ -277,8 +277,8 @@ def exact_flux_density(exact: ExactSpring, angle: float, r: np.ndarray,
     alternating magnets)."""
     check_instance("exact", exact, ExactSpring)
     check_number("angle (rad)", angle, positive=False)
-    r = check_finite(r, "r (m)", non_negative=True)
-    theta = check_finite(theta, "theta (rad)")
+    r = check_finite("r (m)", r, non_negative=True)
+    theta = check_finite("theta (rad)", theta)
     if r.shape != theta.shape:
         raise ValueError(f"r and theta must have one shape, got {r.shape} and {theta.shape}")
     outer = exact.geometry.stator.r_out

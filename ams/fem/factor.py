@@ -145,7 +145,7 @@ def factorise(cache: FactorCache, mesh: PolarMesh, dof: np.ndarray, n_dof: int, 
         raise ValueError(f"n_dof = {n_dof} does not match dof, whose free dofs are numbered "
                          f"0 to {int(dof.max())}")
     k = check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
-    ke = check_finite(ke, "ke (m/H)")
+    ke = check_finite("ke (m/H)", ke)
     if ke.shape != (mesh.tri.shape[0], 3, 3):
         raise ValueError(f"ke must be ({mesh.tri.shape[0]}, 3, 3), got {ke.shape}")
     pat, pos, perm = _positions(cache, mesh, dof, n_dof, k)

@@ -208,7 +208,7 @@ def _residual(model: Model, a_nodes: np.ndarray, lin_mat: sp.csr_matrix,
 def to_dofs(model: Model, a_nodes: np.ndarray) -> np.ndarray:
     """Nodal values (node order) -> the vector of free unknowns (the solver's order)."""
     check_instance("model", model, Model)
-    a_nodes = check_finite(a_nodes, "a_nodes (Wb/m)")
+    a_nodes = check_finite("a_nodes (Wb/m)", a_nodes)
     if a_nodes.shape != (model.mesh.xy.shape[0],):
         raise ValueError(f"a_nodes must have the mesh's {model.mesh.xy.shape[0]} nodes, got "
                          f"{a_nodes.shape}")
@@ -243,7 +243,7 @@ def solve(
     check_instance("model", model, Model)
     check_number("angle (rad)", angle, positive=False)
     if a0 is not None:
-        a0 = check_finite(a0, "a0 (Wb/m)")
+        a0 = check_finite("a0 (Wb/m)", a0)
     check_number("tol (-)", tol)
     max_iter = check_integer("max_iter", max_iter, low=1, high=10**4)
     mesh = model.mesh

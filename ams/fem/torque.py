@@ -35,7 +35,7 @@ def scale_to_length(torque_per_m: np.ndarray | float, length: float) -> np.ndarr
 
     The paper's ``T_spring = l * T_FEM`` (Eq. 11), 2D end effects neglected.
     """
-    torque_per_m = check_finite(torque_per_m, "torque_per_m (N m/m)")
+    torque_per_m = check_finite("torque_per_m (N m/m)", torque_per_m)
     check_number("length (m)", length, allow_zero=True)
     if not np.isfinite(length) or length <= 0:
         raise ValueError(f"axial length must be > 0 m, got {length}")
@@ -142,7 +142,7 @@ def torque_curve(model: Model, angles: np.ndarray, tol: float = 1e-6,
     mid-gap Maxwell-stress check (``maxwell`` is then NaN), as a design loop may.
     """
     check_instance("model", model, Model)
-    angles = check_finite(angles, "angles (rad)")
+    angles = check_finite("angles (rad)", angles)
     check_number("tol (-)", tol)
     check_bool("progress", progress)
     check_bool("with_maxwell", with_maxwell)

@@ -65,7 +65,7 @@ def radian_ticks(ax: plt.Axes, lo: float = 0.0, hi: float = 2 * np.pi, step: flo
 def mark_equilibria(ax: plt.Axes, theta: np.ndarray, torque: np.ndarray) -> None:
     """Mark the zeros of a spring torque: stable (dT/dtheta < 0, filled) and unstable
     (dT/dtheta > 0, open) equilibria, including zeros at the ends of the range."""
-    theta, torque = check_finite(theta, "theta (rad)"), check_finite(torque, "torque (N m)")
+    theta, torque = check_finite("theta (rad)", theta), check_finite("torque (N m)", torque)
     if theta.ndim != 1 or theta.shape != torque.shape or theta.size < 2:
         raise ValueError(f"theta and torque must be 1-D of the same length >= 2, got "
                          f"{theta.shape}, {torque.shape}")

@@ -114,7 +114,7 @@ def speed_bounds(config: OcpConfig, theta: np.ndarray | None = None
     if b.basis == "angle":
         if theta is None:
             raise ValueError("speed bounds in crank angle need the angles theta")
-        th = check_finite(theta, "theta (rad)")
+        th = check_finite("theta (rad)", theta)
         ra, end = b.ramp_angle, config.revolutions * 2 * np.pi
         s = np.sqrt(np.clip(np.minimum.reduce([np.ones_like(th), th / ra, (end - th) / ra]),
                             0.0, None))
@@ -182,7 +182,7 @@ def angle_rows(theta: ca.SX, omega: ca.SX, par: ca.SX) -> ca.SX:
     if not bk.is_symbolic(theta, omega, par):
         check_number("theta (rad)", theta, positive=False)
         check_number("omega (rad/s)", omega, positive=False)
-        values = check_finite(par, "par")
+        values = check_finite("par", par)
         if values.shape != (N_ANGLE_PARAMS,) or min(values[0], values[2], values[4]) <= 0:
             raise ValueError(f"par must be the {N_ANGLE_PARAMS} angle_bound_parameters (mean "
                              f"speed, ramp angle and step > 0), got {par!r}")

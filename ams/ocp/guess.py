@@ -65,8 +65,8 @@ def warm_guess(config: OcpConfig, design: np.ndarray, theta: np.ndarray, omega: 
     torque scales with the speed squared)."""
     check_instance("config", config, OcpConfig)
     design = _design(design, config)
-    theta, omega = check_finite(theta, "theta (rad)"), check_finite(omega, "omega (rad/s)")
-    torque = check_finite(torque, "torque (N m)")
+    theta, omega = check_finite("theta (rad)", theta), check_finite("omega (rad/s)", omega)
+    torque = check_finite("torque (N m)", torque)
     if torque.ndim != 1 or torque.size < 1 or not (
             theta.shape == omega.shape == (torque.size + 1,)):
         raise ValueError(f"theta and omega must have one entry more than torque, got shapes "
@@ -86,7 +86,7 @@ def warm_guess(config: OcpConfig, design: np.ndarray, theta: np.ndarray, omega: 
 
 
 def _design(design: object, config: OcpConfig) -> np.ndarray:
-    p = check_finite(design, "design")
+    p = check_finite("design", design)
     if p.shape != (config.structure.n_design,):
         raise ValueError(f"design must have {config.structure.n_design} entries (the "
                          f"{config.structure.name} spring's p), got {design!r}")

@@ -230,5 +230,5 @@ def config_from_dict(d: dict) -> OcpConfig:
     d["spring"] = spring_kinds.from_dict(d["spring"])
     d["bounds"] = SpeedBounds(**d["bounds"])
     if d.get("design") is not None:
-        d["design"] = tuple(check_finite(d["design"], "design").ravel().tolist())
+        d["design"] = tuple(check_finite("design", d["design"]).ravel().tolist())
     return OcpConfig(**d)

@@ -23,7 +23,7 @@ def make_result(config: OcpConfig, w: np.ndarray, stats: dict, starts: list,
     check_instance("stats", stats, dict)
     s = setup_or_default(setup)
     layout = Layout(config.n, config.structure.n_design)
-    w = check_finite(w, "w")
+    w = check_finite("w", w)
     if w.shape != (layout.n_w,):
         raise ValueError(f"w must have {layout.n_w} entries (N = {config.n}), got {w.shape}")
     design = w[layout.design()].copy()

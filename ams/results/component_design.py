@@ -44,6 +44,20 @@ SINK_MM = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)  # sinking depths (mm), Sec. 
 PROTOTYPE_RATIO = 1.8 / 8.8  # Eq. 13: 4th over 2nd order of the prototype
 
 
+def fe_unit(amplitude: float) -> tuple[float, float]:
+    """(axial length in m, rotor inertia in kg m^2) of one unit of ``amplitude`` N m
+    scaled by Eq. 12 from the cached FE design of the 10 N m unit; NaNs if that
+    design is not in the cache (nothing is computed)."""
+    try:
+        with cache.load_only():
+            run = design()
+            inertia = rotor_inertia(run)["fe_design"]
+    except Exception:  # noqa: BLE001 - any missing piece means "not available"
+        return float("nan"), float("nan")
+    scale = amplitude / AMPLITUDE
+    return float(run.length * scale), float(inertia * scale)
+
+
 def iron_density() -> float:
     """Density of the M-19 back iron (kg/m^3, ``data/materials/m19.toml``)."""
     with open(MATERIALS / "m19.toml", "rb") as fh:

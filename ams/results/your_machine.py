@@ -21,6 +21,7 @@ from ..design import run as design_run
 from ..design.machine import Machine, load_machine
 from ..design.run import DesignRun
 from ..repro import cache
+from . import component_design
 
 __all__ = ["JOBS", "PRESS", "SWEEP_ROOT", "machine", "press", "reproduce",
            "scorecard_values"]
@@ -40,7 +41,8 @@ def press(recompute: bool = False, progress: bool = False) -> DesignRun:
     m = machine()
     return cache.get_or_compute(
         "machine_press",
-        lambda: design_run.run_design(m, jobs=JOBS, root=SWEEP_ROOT, progress=progress)[0],
+        lambda: design_run.run_design(m, jobs=JOBS, root=SWEEP_ROOT, progress=progress,
+                                      fe_unit=component_design.fe_unit)[0],
         {"machine": dataclasses.replace(m, path="examples/press.toml")}, DesignRun,
         recompute=recompute)
 

@@ -124,8 +124,8 @@ def speed_violation(run: RigRun, inputs: CaseInputs) -> tuple[float, float]:
 
 def reductions(before: np.ndarray, after: np.ndarray) -> np.ndarray:
     """Reductions in % of ``after`` against ``before`` (elementwise)."""
-    before = check_finite(before, "before")
-    after = check_finite(after, "after")
+    before = check_finite("before", before)
+    after = check_finite("after", after)
     if before.shape != after.shape:
         raise ValueError(f"before and after must have one shape, got {before.shape} and "
                          f"{after.shape}")

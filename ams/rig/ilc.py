@@ -151,7 +151,7 @@ def lifted_model(theta: np.ndarray, omega: np.ndarray, torque: np.ndarray,
 
 
 def _check_square(name: str, value: np.ndarray, size: int | None = None) -> np.ndarray:
-    arr = check_finite(value, name)
+    arr = check_finite(name, value)
     if arr.ndim != 2 or arr.shape[0] != arr.shape[1] or arr.size == 0 or \
             (size is not None and arr.shape[0] != size):
         want = f"{size} x {size}" if size is not None else "square"

@@ -155,7 +155,7 @@ def plant_parameters(design: tuple[float, float], mismatches: Mismatches,
 def spring_torque(theta: object, par: object) -> object:
     """Spring torque on the motor shaft in N m (Eq. 13 with per-unit amplitudes)."""
     if not bk.is_symbolic(theta, par):
-        theta = check_finite(theta, "theta (rad)")
+        theta = check_finite("theta (rad)", theta)
         par = check_vector("par", par, size=N_PARAMS)
     total = 0 * theta
     for unit in range(2):
@@ -167,7 +167,7 @@ def spring_torque(theta: object, par: object) -> object:
 def spring_energy(theta: object, par: object) -> object:
     """Spring potential energy in J (-dU/dtheta = :func:`spring_torque`)."""
     if not bk.is_symbolic(theta, par):
-        theta = check_finite(theta, "theta (rad)")
+        theta = check_finite("theta (rad)", theta)
         par = check_vector("par", par, size=N_PARAMS)
     total = 0 * theta
     for unit in range(2):
@@ -238,7 +238,7 @@ def kinetic_energy(states: np.ndarray, par: np.ndarray, setup: Setup | None = No
                    ) -> np.ndarray:
     """Kinetic energy in J of mechanical states (k, 2) rigid ``(theta, omega)`` or
     (k, 4) with compliance ``(theta_m, omega_m, theta_c, omega_c)``."""
-    states = check_finite(states, "states")
+    states = check_finite("states", states)
     par = check_vector("par", par, size=N_PARAMS)
     s = setup if setup is not None else default_setup()
     x = np.atleast_2d(states)
@@ -257,7 +257,7 @@ def stored_energy(states: np.ndarray, par: np.ndarray, setup: Setup | None = Non
                   ) -> np.ndarray:
     """Kinetic + spring + coupling energy in J of mechanical states (k, 2) or (k, 4)
     (the plant states without the work and loss columns)."""
-    states = check_finite(states, "states")
+    states = check_finite("states", states)
     par = check_vector("par", par, size=N_PARAMS)
     x = np.atleast_2d(states)
     e = kinetic_energy(x, par, setup) + spring_energy(x[:, 0], par)

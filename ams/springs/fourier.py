@@ -55,8 +55,8 @@ class FourierDecomposition:
 
 
 def _prepare(theta, torque, period: float) -> tuple[np.ndarray, np.ndarray]:
-    theta = check_finite(theta, "theta (rad)")
-    torque = check_finite(torque, "torque (N m)")
+    theta = check_finite("theta (rad)", theta)
+    torque = check_finite("torque (N m)", torque)
     check_number("period (rad)", period)
     if theta.ndim != 1 or torque.ndim != 1 or theta.shape != torque.shape:
         raise ValueError(
@@ -111,7 +111,7 @@ def max_resolvable_order(theta, period: float = TWO_PI) -> int:
 def basis(theta, max_order: int) -> np.ndarray:
     """Design matrix ``[1, cos(theta), sin(theta), ..., cos(K theta), sin(K theta)]``
     at shaft angles theta (rad), shape (len(theta), 2K + 1)."""
-    theta = check_finite(theta, "theta (rad)")
+    theta = check_finite("theta (rad)", theta)
     max_order = check_integer("max_order", max_order, 0, MAX_ORDER)
     if theta.size * (2 * max_order + 1) > MAX_BASIS_ENTRIES:
         raise ValueError(f"basis of {theta.size} x {2 * max_order + 1} entries is too large "
@@ -240,7 +240,7 @@ def reconstruct(
 ) -> np.ndarray:
     """Torque in N m at theta (rad) of the ``n_units`` largest units (all if None),
     plus the mean if ``include_mean``."""
-    theta = check_finite(theta, "theta (rad)")
+    theta = check_finite("theta (rad)", theta)
     idx = ranked_orders(decomposition)
     idx = idx[:_check_units(n_units, idx.size)]
     scale = TWO_PI / decomposition.period

@@ -368,7 +368,7 @@ class FourierSeriesSpring:
                              f"got {self.orders!r}")
         for n in self.orders:
             springs.check_order(n, "orders")
-        check_finite(self.orders, "orders")
+        check_finite("orders", self.orders)
         if len(set(self.orders)) != len(self.orders):
             raise ValueError(f"orders must be distinct, got {self.orders!r}")
         _check_inertia(self.rotor_inertia)

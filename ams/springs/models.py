@@ -60,7 +60,7 @@ def check_amplitude(value: Any, name: str = "amplitude") -> Any:
     a CasADi symbol, which is not checked)."""
     if not _numeric(value):
         return value
-    arr = check_finite(value, f"{name} (N m)", non_negative=True)
+    arr = check_finite(f"{name} (N m)", value, non_negative=True)
     if arr.size == 0:
         raise ValueError(f"{name} (N m) must not be empty")
     return arr if arr.ndim else float(arr)
@@ -75,7 +75,7 @@ def check_order(order: Any, name: str = "order") -> int:
 def _check_finite(value: Any, name: str) -> Any:
     """A numeric ``value`` checked finite and made an array (a symbol is passed on)."""
     if _numeric(value):
-        arr = check_finite(value, name)
+        arr = check_finite(name, value)
         if arr.size == 0 and name != "theta":
             raise ValueError(f"{name} must not be empty")
         return arr if arr.ndim else float(arr)
@@ -86,7 +86,7 @@ def _check_amplitudes(amplitudes: Any, name: str = "amplitudes") -> tuple[float,
     if isinstance(amplitudes, str | bytes) or not hasattr(amplitudes, "__len__"):
         raise ArgumentTypeError(f"{name} must be a sequence of amplitudes (N m), "
                                 f"got {amplitudes!r}")
-    arr = check_finite(amplitudes, f"{name} (N m)", non_negative=True)
+    arr = check_finite(f"{name} (N m)", amplitudes, non_negative=True)
     if arr.ndim != 1 or arr.size == 0:
         raise ValueError(f"{name} must be a non-empty 1-D sequence, got {amplitudes!r}")
     return tuple(float(a) for a in arr)
@@ -286,7 +286,7 @@ def prototype_reachable(
     torque over a revolution (sampled on 721 angles). Only the main order can be
     steered: the 4th order is phase locked to it.
     """
-    d = np.atleast_1d(check_finite(difference, "difference (rad)"))
+    d = np.atleast_1d(check_finite("difference (rad)", difference))
     if d.size == 0:
         raise ValueError("difference (rad) must not be empty")
     amplitudes = _check_amplitudes(amplitudes)
@@ -339,8 +339,8 @@ class FourierSpring:
             raise ValueError("orders, amplitudes and phases must have the same length")
         for n in self.orders:
             check_order(n, "orders")
-        check_finite(self.amplitudes, "amplitudes (N m)", non_negative=True)
-        check_finite(self.phases, "phases (rad)")
+        check_finite("amplitudes (N m)", self.amplitudes, non_negative=True)
+        check_finite("phases (rad)", self.phases)
 
 
 def _check_spring(spring: Any) -> None:

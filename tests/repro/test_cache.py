@@ -1,9 +1,9 @@
 """The result cache: round trip, every kind of damage, load-only mode, file modes, and
 keys that cover all code and data a result depends on (by construction)."""
 
+import ast
 import dataclasses
 import functools
-import ast
 import json
 import os
 import shutil

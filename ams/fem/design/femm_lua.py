@@ -66,7 +66,7 @@ def femm_script(geometry: SpringGeometry, depth: float, angles: np.ndarray,
     angles ``angles`` (rad, increasing), mesh size ``mesh_size`` (m) in the regions."""
     check_instance("geometry", geometry, SpringGeometry)
     check_number("depth (m)", depth)
-    angles = check_finite(angles, "angles (rad)")
+    angles = check_finite("angles (rad)", angles)
     check_number("mesh_size (m)", mesh_size)
     if not np.isfinite(depth) or depth <= 0:
         raise ValueError(f"depth must be > 0 m, got {depth}")

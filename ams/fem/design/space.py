@@ -250,7 +250,7 @@ def make_vector(space: DesignSpace, polarity, coverage, thickness, shift) -> np.
     check_instance("space", space, DesignSpace)
     for name, value in (("polarity", polarity), ("coverage", coverage), ("thickness", thickness),
                         ("shift", shift)):
-        shape = check_finite(value, name).shape
+        shape = check_finite(name, value).shape
         if len(shape) > 2 or any(a not in (1, b) for a, b in
                                  zip(shape[::-1], (space.n_magnets, 2), strict=False)):
             raise ValueError(f"{name} must broadcast to (2, {space.n_magnets}) (rotor, stator), "
