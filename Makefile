@@ -74,9 +74,11 @@ book: $(STAMP) $(MATHJAX) notebooks
 check-stale: $(STAMP) $(MATHJAX)
 	.ci/book_staleness
 
+# The tests: those that need no committed result first (fast feedback), then the rest.
 test: $(STAMP)
 	$(PY) -m ruff check ams tests bench
-	$(PY) -m pytest
+	$(PY) -m pytest -m "not results"
+	$(PY) -m pytest -m results
 
 # Style, the import layers of pyproject.toml ([tool.importlinter]) and the types.
 lint: $(STAMP)

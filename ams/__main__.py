@@ -15,10 +15,6 @@ from .repro import reference as ref
 from .repro import scorecard as sc
 from .repro.reproduce import reproduce
 
-__all__ = [
-    "main",
-]
-
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m ams``."""

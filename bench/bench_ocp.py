@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 from ams import ocp
+from ams.ocp import guess
 from ams.ocp import solver as ocp_solver
 from ams.springs.kinds import NoSpring
 
@@ -45,8 +46,8 @@ def _starts(cfg: ocp.OcpConfig, solver: ocp_solver.OcpSolver, label: str) -> flo
     """Solve the multistart's starts one by one, each :data:`REPEATS` times; print them;
     return the median over the starts of each start's fastest wall time."""
     best, walls, iters, cpus = [], [], [], []
-    for d0 in ocp.start_designs(cfg):
-        w0 = ocp.inverse_dynamics_guess(cfg, d0)
+    for d0 in guess.start_designs(cfg):
+        w0 = guess.inverse_dynamics_guess(cfg, d0)
         runs = []
         for _ in range(REPEATS):
             c0 = time.process_time()
@@ -79,7 +80,7 @@ def main() -> None:
           f" about 1.5 s, then loaded from .cache/ams_jit)")
     _starts(cfg, solver, "horizon's compiled library")
     none = dataclasses.replace(cfg, spring=NoSpring())
-    w, stats = solver.solve(none, ocp.inverse_dynamics_guess(none, np.zeros(2)))
+    w, stats = solver.solve(none, guess.inverse_dynamics_guess(none, np.zeros(2)))
     print(f"no-spring solve (same solver, design fixed by bounds): {stats['wall']:.3f} s,"
           f" {stats['iter_count']} it")
     mapped = ocp_solver.build_solver(cfg.n, cfg.sample_time, dconf, None, "stage")

@@ -13,7 +13,7 @@ import casadi as ca
 import numpy as np
 
 from ams.springs import fourier
-from ams.springs import models as springs
+from ams.springs import prototype as springs
 
 
 def best_of(fn, repeat: int = 5) -> float:

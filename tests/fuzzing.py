@@ -27,7 +27,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 __all__ = ["BAD", "HUGE", "VALUES", "Entry", "call", "entry_id", "entry_id_of", "table_tests",
-           "uncovered"]
+           "public_names", "uncovered"]
 
 #: The values every numeric argument meets, besides random ones.
 BAD = (np.nan, np.inf, -np.inf, -1.0, -1e15, 0.0, 1e15, 0, -3, 2.5, "x", None, True, [], ())
@@ -164,6 +164,13 @@ VALUES = st.one_of(st.sampled_from(BAD), st.floats(-HUGE, HUGE),
 
 
 
+def public_names(module: ModuleType) -> list[str]:
+    """The names a module or face offers: its ``__all__`` (a face), else every name that
+    does not start with an underscore."""
+    names = getattr(module, "__all__", None)
+    return list(names) if names is not None else [n for n in vars(module) if not n.startswith("_")]
+
+
 def uncovered(modules: tuple[ModuleType, ...], table: list[Entry],
               exempt: dict[str, str]) -> list[str]:
     """Public functions and classes defined in ``modules`` without an entry in
@@ -171,7 +178,7 @@ def uncovered(modules: tuple[ModuleType, ...], table: list[Entry],
     covered = {e.id for e in table}
     public = set()
     for module in modules:
-        for name in module.__all__:
+        for name in public_names(module):
             obj = getattr(module, name)
             if (inspect.isfunction(obj) or inspect.isclass(obj)) and \
                     getattr(obj, "__module__", None) == module.__name__:

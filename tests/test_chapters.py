@@ -1,8 +1,9 @@
 """Every chapter of the book runs as a notebook outside the book build: converted with
 jupytext and executed with nbclient on the kernel a reader gets from ``make lab``.
 
-A chapter reads cached results; when they are missing (a fresh ``data/results``) it would
-recompute them for minutes, so the test is skipped then, and with ``AMS_SKIP_CHAPTERS=1``.
+A chapter reads cached results; the kernel runs in the cache's load-only mode, so a missing
+or stale result fails the chapter instead of being recomputed. When the results are missing
+altogether (a fresh ``data/results``) the test is skipped, and with ``AMS_SKIP_CHAPTERS=1``.
 """
 
 import os
@@ -41,8 +42,12 @@ def test_every_toc_chapter_is_a_notebook():
     assert {"intro", "springs", "fourier", "drivetrain", "fixed_spring", "fem"} <= set(chapters())
 
 
+@pytest.mark.results
 @pytest.mark.parametrize("name", chapters())
-def test_chapter_runs_as_notebook(name):
+def test_chapter_runs_as_notebook(name, monkeypatch):
+    """The kernel runs in load-only mode too: a chapter never computes a committed result
+    here, it fails naming the missing one."""
+    monkeypatch.setenv("AMS_CACHE_LOAD_ONLY", "1")
     nb = jupytext.read(BOOK / f"{name}.md")
     env_path = os.environ.get("PYTHONPATH", "")
     assert nb.metadata["kernelspec"]["name"] == "python3"

@@ -3,6 +3,12 @@ a finite result, never a NaN, a crash from deep inside numpy, or a hang (the rul
 entry are in :mod:`fuzzing`). :data:`MODULES` are checked for completeness: every
 function or class in their ``__all__`` needs an entry in :data:`TABLE` (or a reason in
 :data:`EXEMPT`). The packages (rig, convex, sweeps, FE) are in ``test_fuzz_packages.py``.
+
+Of the core and the drivetrain only the user-facing surface is here: the Table 1
+parameters (checked when built), the faces' functions (:mod:`ams.core`:
+``rms``/``peak``/``energy``; :mod:`ams.drivetrain`: ``kinematics``, ``simulate``,
+:class:`DrivetrainConfig`) and the argument checks themselves; the faces' completeness is
+``test_fuzz_machine.test_every_face_of_ams_is_fuzzed``.
 """
 
 from __future__ import annotations
@@ -16,22 +22,29 @@ from fuzzing import Entry, table_tests
 
 from ams import ocp
 from ams.core import checks, metrics, params
-from ams.drivetrain import linkage, sim, targets
+from ams.drivetrain import linkage, sim
 from ams.drivetrain import model as drivetrain
-from ams.springs import fourier
+from ams.springs import adaptive, fourier, inertia, prototype, series, sine
 from ams.springs import kinds as spring_kinds
-from ams.springs import models as springs
 
-MODULES = (checks, fourier, linkage, metrics, params, springs, targets)
+MODULES = (checks, fourier, adaptive, inertia, prototype, series, sine)
 #: Public callables without an entry, and why.
 EXEMPT = {
-    "params.load_setup": "reads a file; its numbers are checked in test_infrastructure",
-    "checks.ArgumentTypeError": "an exception class",
-    "fourier.MeanTorqueWarning": "a warning class",
-    "fourier.FourierDecomposition": "a result record built by decompose()",
-    "linkage.Kinematics": "a result record built by kinematics()",
-    "metrics.Energy": "a result record built by energy()",
-    "params.Setup": "its parts are fuzzed field by field (Motor, Linkage, ...)",
+    "core.checks.ArgumentTypeError": "an exception class",
+    "springs.fourier.MeanTorqueWarning": "a warning class",
+    "springs.fourier.FourierDecomposition": "a result record built by decompose()",
+    "springs.fourier.ranked_orders": "takes only a FourierDecomposition, built by decompose()",
+    **{f"springs.{fn.__module__.rsplit('.', 1)[1]}.{fn.__name__}":
+       "a formula on numpy or CasADi; its numbers are checked by the spring kinds"
+       for fn in (sine.electrical_phase, sine.sine_unit_torque, sine.sine_unit_energy,
+                  sine.coefficient_torque, sine.coefficient_energy, sine.energy_barrier,
+                  sine.sum_of_sines, adaptive.adaptive_spring_torque,
+                  adaptive.adaptive_spring_energy, adaptive.adaptive_signed_amplitude,
+                  adaptive.adaptive_amplitude_phase, adaptive.pair_coefficients,
+                  adaptive.two_unit_starts, prototype.prototype_torque,
+                  prototype.prototype_energy, prototype.prototype_harmonics,
+                  prototype.prototype_reachable, inertia.smoothed_rotor_inertia,
+                  inertia.table1_inertia)},
 }
 TH = np.linspace(0.0, 2 * np.pi, 9)
 _X, _U = ca.SX.sym("x"), ca.SX.sym("u")
@@ -39,11 +52,10 @@ DECAY = ca.Function("decay", [_X, _U, ca.SX.sym("p", 0)], [-_X + _U])
 TH16 = np.linspace(0.0, 2 * np.pi, 16, endpoint=False)
 TQ16 = np.sin(TH16) + 0.3 * np.sin(2 * TH16 + 0.4)
 DEC = fourier.decompose(TH16, TQ16, max_order=3)
-SPRING = springs.FourierSpring((1, 2), (1.0, 0.5), (0.0, 0.3))
+SPRING = series.FourierSeriesSpring((1, 2), polar=True)
 SETUP = params.default_setup()
 LINK = SETUP.linkage
 AMPS = (8.8, 1.8)
-LINK_FIELDS = tuple(f"linkage.{f.name}" for f in dataclasses.fields(LINK))
 
 
 def _fields(obj: Any) -> dict[str, Any]:
@@ -52,41 +64,21 @@ def _fields(obj: Any) -> dict[str, Any]:
 
 TABLE: list[Entry] = [
     # springs
-    Entry(springs.check_amplitude, {"value": 1.0}, names={"value": ("amplitude",)}),
-    Entry(springs.check_order, {"order": 2}),
-    Entry(springs.electrical_phase, {"phase": 0.3, "order": 2}),
-    Entry(springs.sine_unit_torque, {"theta": TH, "amplitude": 2.0, "order": 2, "phase": 0.1}),
-    Entry(springs.sine_unit_energy, {"theta": TH, "amplitude": 2.0, "order": 2, "phase": 0.1}),
-    Entry(springs.energy_barrier, {"amplitude": 2.0, "order": 2}),
-    Entry(springs.sum_of_sines, {"a": 1.0, "theta_a": 0.2, "b": 2.0, "theta_b": 0.5}),
-    Entry(springs.adaptive_spring_torque,
-          {"theta": TH, "amplitude": 2.0, "npp": 2, "phi1": 0.1, "phi2": 0.7}),
-    Entry(springs.adaptive_signed_amplitude,
-          {"amplitude": 2.0, "npp": 2, "phi1": 0.1, "phi2": 0.7}),
-    Entry(springs.adaptive_amplitude_phase,
-          {"amplitude": 2.0, "npp": 2, "phi1": 0.1, "phi2": 0.7}),
-    Entry(springs.adaptive_phases, {"resultant": 3.0, "phase": 0.2, "amplitude": 2.0, "npp": 2}),
-    Entry(springs.prototype_torque,
-          {"theta": TH, "phi1": 0.0, "phi2": 1.0, "amplitudes": AMPS, "npp": 2},
-          ("theta", "phi1", "phi2", "amplitudes[0]", "amplitudes[1]", "npp")),
-    Entry(springs.prototype_harmonics, {"phi1": 0.0, "phi2": 1.0, "amplitudes": AMPS, "npp": 2},
-          ("phi1", "phi2", "amplitudes[0]", "amplitudes[1]", "npp")),
-    Entry(springs.prototype_reachable,
-          {"difference": np.linspace(0.0, 1.0, 5), "amplitudes": AMPS, "npp": 2},
-          ("difference", "amplitudes[0]", "amplitudes[1]", "npp")),
-    Entry(springs.prototype_phases, {"resultant": 5.0, "phase": 0.1, "amplitudes": AMPS,
-                                     "npp": 2}, ("resultant", "phase", "amplitudes[0]", "npp"),
+    Entry(sine.check_amplitude, {"value": 1.0}, names={"value": ("amplitude",)}),
+    Entry(sine.check_order, {"order": 2}),
+    Entry(sine.spread_phases, {"count": 3, "order": 2}),
+    Entry(sine.phase_box, {"order": 2}),
+    Entry(adaptive.adaptive_phases, {"resultant": 3.0, "phase": 0.2, "amplitude": 2.0,
+                                     "npp": 2}),
+    Entry(prototype.prototype_phases, {"resultant": 5.0, "phase": 0.1, "amplitudes": AMPS,
+                                       "npp": 2}, ("resultant", "phase", "amplitudes[0]", "npp"),
           {"amplitudes[0]": ("amplitude",)}),
-    Entry(springs.FourierSpring, {"orders": (1, 2), "amplitudes": (1.0, 0.5),
-                                  "phases": (0.0, 0.3)},
-          ("orders[0]", "amplitudes[1]", "phases[0]", "orders", "amplitudes")),
-    Entry(springs.fourier_spring_torque, {"theta": TH, "spring": SPRING}),
-    Entry(springs.fourier_spring_energy, {"theta": TH, "spring": SPRING}),
-    Entry(springs.preset_energy, {"spring": SPRING, "samples": 64}),
-    Entry(springs.magnet_energy, {"amplitude": 2.0, "order": 2, "reading": "A/n"}),
-    Entry(springs.rotor_inertia_from_energy, {"energy": 1.0, "magnet": SETUP.magnet},
+    Entry(spring_kinds.preset_energy, {"kind": SPRING, "p": np.array([1.0, 0.0, 0.5, 0.3]),
+                                       "samples": 64}, ("p", "samples")),
+    Entry(inertia.magnet_energy, {"amplitude": 2.0, "order": 2, "reading": "A/n"}),
+    Entry(inertia.rotor_inertia_from_energy, {"energy": 1.0, "magnet": SETUP.magnet},
           ("energy", "magnet", "magnet.density", "magnet.utilisation")),
-    Entry(springs.rotor_inertia, {"amplitude": 2.0, "order": 2, "reading": "A/n",
+    Entry(inertia.rotor_inertia, {"amplitude": 2.0, "order": 2, "reading": "A/n",
                                   "magnet": SETUP.magnet},
           ("amplitude", "order", "reading", "magnet.energy_density")),
     # fourier
@@ -94,42 +86,33 @@ TABLE: list[Entry] = [
                               "period": 2 * np.pi, "warn_mean": 0.01}),
     Entry(fourier.max_resolvable_order, {"theta": TH16, "period": 2 * np.pi}),
     Entry(fourier.basis, {"theta": TH16, "max_order": 3}),
-    Entry(fourier.ranked_orders, {"decomposition": DEC}),
-    Entry(fourier.units, {"decomposition": DEC, "n_units": 2}),
+    # a FourierDecomposition is built by decompose() and trusted, its companions check the rest
+    Entry(fourier.units, {"decomposition": DEC, "n_units": 2}, ("n_units",)),
     Entry(fourier.reconstruct, {"theta": TH16, "decomposition": DEC, "n_units": 2},
-          ("theta", "decomposition", "n_units")),
-    Entry(fourier.truncation_error, {"decomposition": DEC, "theta": TH16, "torque": TQ16}),
-    Entry(fourier.unit_energies, {"decomposition": DEC, "reading": "A/n"}),
-    # linkage
-    Entry(linkage.check_crank_rocker, {"linkage": LINK}, ("linkage", *LINK_FIELDS),
-          {f"linkage.{n}": (n.split("_")[0],) for n in ("crank_length", "coupler_length",
-                                                          "rocker_length", "ground_length")}),
-    *[Entry(fn, {"theta": TH, "linkage": LINK, "branch": 1},
-            ("theta", "branch", "linkage", "linkage.crank_length", "linkage.rocker_length"),
-            {"linkage.crank_length": ("crank",), "linkage.rocker_length": ("rocker",)})
-      for fn in (linkage.rocker_angle, linkage.kinematics, linkage.transmission_ratio,
-                 linkage.transmission_ratio_slope, linkage.transmission_angle,
-                 linkage.joint_positions)],
-    # metrics
+          ("theta", "n_units")),
+    Entry(fourier.truncation_error, {"decomposition": DEC, "theta": TH16, "torque": TQ16},
+          ("theta", "torque")),
+    Entry(fourier.unit_energies, {"decomposition": DEC, "reading": "A/n"}, ("reading",)),
+    # the drivetrain's face: kinematics (a Linkage is checked when built, see params)
+    Entry(linkage.kinematics, {"theta": TH, "linkage": LINK, "branch": 1},
+          ("theta", "branch", "linkage", "linkage.crank_length", "linkage.rocker_length"),
+          {"linkage.crank_length": ("crank",), "linkage.rocker_length": ("rocker",)}),
+    # the core's face: the figures of merit (Eq. 9); the motor constants and Ts of energy()
+    # come from checked objects (a Setup's Motor, a config), so only the samples and the
+    # convention are checked (a light check, the package calls it on checked arrays)
     Entry(metrics.rms, {"torque": np.array([1.0, -2.0, 0.5])}),
     Entry(metrics.peak, {"torque": np.array([1.0, -2.0, 0.5])}),
     Entry(metrics.energy, {"torque": np.array([1.0, -2.0, 0.5]),
                            "omega": np.array([3.0, 4.0, 5.0, 6.0]), "sample_time": 5e-4,
                            "resistance": 0.94, "torque_constant": 1.19,
-                           "omega_samples": "left"}),
-    Entry(metrics.reduction, {"before": 2.0, "after": 1.0}),
-    Entry(metrics.increase, {"before": 2.0, "after": 1.0}),
-    # targets
-    Entry(targets.slider_crank_position, {"theta": TH, "crank": 0.05, "rod": 0.2}),
-    Entry(targets.slider_crank_velocity_ratio, {"theta": TH, "crank": 0.05, "rod": 0.2}),
-    Entry(targets.slider_crank_inertial_torque,
-          {"theta": TH, "crank": 0.05, "rod": 0.2, "mass": 1.0, "speed": 10.0}),
-    Entry(targets.fourbar_load_torque, {"theta": TH, "speed": 60.0, "setup": SETUP, "branch": 1},
-          ("theta", "speed", "setup", "branch", "setup.load.inertia", "setup.load.damping")),
+                           "omega_samples": "left"}, ("torque", "omega", "omega_samples")),
     # params: the dataclasses of Table 1, field by field
     *[Entry(cls, _fields(obj)) for cls, obj in (
-        (params.Motor, SETUP.motor), (params.Linkage, SETUP.linkage), (params.Load, SETUP.load),
+        (params.Motor, SETUP.motor), (params.Load, SETUP.load),
         (params.SpringHardware, SETUP.spring), (params.Magnet, SETUP.magnet))],
+    # a Linkage is a crank-rocker (the error names the lengths)
+    Entry(params.Linkage, _fields(LINK),
+          names={f.name: (f.name.split("_")[0],) for f in dataclasses.fields(LINK)}),
     Entry(params.default_setup, {}),
     # spring kinds, drivetrain, simulator and the OCP's settings
     Entry(spring_kinds.SineSpring, {"order": 2, "energy_reading": "A/n"}),
@@ -137,8 +120,9 @@ TABLE: list[Entry] = [
     Entry(spring_kinds.AdaptiveSpring, {"order": 2, "unit_amplitude": 10.0,
                                         "rotor_inertia": 1e-5}),
     Entry(spring_kinds.PrototypeSpring, {"rotor_inertia": 5e-5}),
-    Entry(spring_kinds.FourierSeriesSpring, {"orders": (2, 4), "rotor_inertia": 5e-5},
-          ("orders[0]", "orders[1]", "orders", "rotor_inertia")),
+    Entry(spring_kinds.FourierSeriesSpring, {"orders": (2, 4), "rotor_inertia": 5e-5,
+                                             "polar": False},
+          ("orders[0]", "orders[1]", "orders", "rotor_inertia", "polar")),
     Entry(spring_kinds.SineSpring().design, {"amplitude": 10.0, "phase": 0.2}),
     Entry(drivetrain.DrivetrainConfig, {"theta_init": 3.3, "branch": 1, "direction": 1,
                                         "spring": spring_kinds.SineSpring()},

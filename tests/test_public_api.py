@@ -1,11 +1,14 @@
-"""The public surface of ams: every module states it (``__all__``), every public
-function and class has a docstring that names its units, and no private name is
-used outside its own module (not by the tests, the benches or the book either)."""
+"""The public surface of ams: each sub-package states it in its face (the ``__all__`` of
+its ``__init__``; no other module has one), every public function and class of every
+module has a docstring that names its units, no private name is used outside its own
+module (not by the tests, the benches or the book either), and the API chapter
+documents every face and every chapter's results module."""
 
 from __future__ import annotations
 
 import ast
 import importlib
+import importlib.util
 import inspect
 import pkgutil
 import re
@@ -36,21 +39,43 @@ UNIT = re.compile(r"N m|\brad\b|\bs\b|\bJ\b|kg|\bm\b|\bW\b|ohm|\bT\b|A/m|RPM|\br
                   r"\bpp\b|m\^|tesla|joule|degree|fraction|\(-\)|Eq\. ?\d+|Table \d")
 
 
-@pytest.mark.parametrize("name", MODULES)
-def test_module_states_its_public_names(name: str) -> None:
+#: The faces: ``ams`` and each sub-package outside ``ams.results``.
+FACES = ["ams", *(m for m in MODULES if hasattr(importlib.import_module(m), "__path__")
+                  and not m.startswith("ams.results"))]
+#: The chapters' results modules (each implements :data:`PROTOCOL`).
+CHAPTERS = [m for m in MODULES if m.startswith("ams.results.")
+            and hasattr(importlib.import_module(m), "scorecard_values")]
+
+
+@pytest.mark.parametrize("name", FACES)
+def test_face_states_its_public_names(name: str) -> None:
     mod = importlib.import_module(name)
     assert hasattr(mod, "__all__"), f"{name} has no __all__"
     for public in mod.__all__:
-        assert hasattr(mod, public), f"{name}.__all__ lists {public!r}, which is missing"
+        assert getattr(mod, public, None) is not None, \
+            f"{name}.__all__ lists {public!r}, which is missing"
+
+
+def test_only_faces_state_public_names() -> None:
+    """A module inside a sub-package has no ``__all__``: its helpers are shared inside the
+    sub-package, and what a user calls is on the face."""
+    extra = [m for m in MODULES
+             if m not in FACES and hasattr(importlib.import_module(m), "__all__")]
+    assert extra == []
+
+
+def test_public_names_are_few() -> None:
+    """The faces together name at most 300 things."""
+    assert sum(len(importlib.import_module(m).__all__) for m in FACES) <= 300
 
 
 def _public_callables():
+    """Every public function and class, where it is defined."""
     for name in MODULES:
         mod = importlib.import_module(name)
-        for public in getattr(mod, "__all__", []):
-            obj = getattr(mod, public, None)
-            if (inspect.isfunction(obj) or inspect.isclass(obj)) and \
-                    getattr(obj, "__module__", None) == name:
+        for public, obj in sorted(vars(mod).items()):
+            if not public.startswith("_") and (inspect.isfunction(obj) or inspect.isclass(obj)) \
+                    and getattr(obj, "__module__", None) == name:
                 yield f"{name}.{public}", obj
 
 
@@ -130,18 +155,20 @@ def test_no_private_name_used_outside_its_module(path: Path) -> None:
     assert _private_uses(tree, _module_aliases(tree)) == []
 
 
-def test_api_chapter_lists_every_module() -> None:
-    """The API reference chapter documents every module: by name, or through its
-    package when the package re-exports all its public names (as ``ams.ocp`` does)."""
+def test_api_chapter_lists_every_face_and_chapter() -> None:
+    """The API reference chapter documents every face (with its members) and every
+    chapter's results module."""
     text = (ROOT / "book" / "api.md").read_text()
     listed = set(re.findall(r"automodule:: (\S+)", text))
-    missing = []
-    for name in MODULES:
-        if name in listed or name == "ams.__main__" or name in API_PENDING:
-            continue
-        parent = name.rpartition(".")[0]
-        mod, pkg = importlib.import_module(name), importlib.import_module(parent)
-        if parent in listed and set(mod.__all__) <= set(getattr(pkg, "__all__", [])):
-            continue
-        missing.append(name)
+    missing = [m for m in FACES + CHAPTERS if m not in listed and m not in API_PENDING]
     assert missing == []
+
+
+def test_api_chapter_is_written_from_the_faces() -> None:
+    """``book/api.md`` is what ``book/api_chapter.py`` writes from the faces today (run
+    ``python book/api_chapter.py`` after changing a face or adding a module)."""
+    spec = importlib.util.spec_from_file_location("api_chapter", ROOT / "book" / "api_chapter.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert (ROOT / "book" / "api.md").read_text() == module.chapter()

@@ -2,6 +2,12 @@
 co-design OCP over speed, initial crank angle and spring kind, warm-started along
 chains, and the sizing of one adaptive spring for a whole operating envelope.
 
+The face holds what a user calls, each checking its arguments: :func:`run` (a sweep
+of operating points, which :func:`ams.adaptive.sweep.grid` builds; its :class:`Sweep`
+and :class:`SweepTable`), :func:`adaptive_spring`, :func:`size_amplitude` (its
+:class:`EnvelopeSizing`) and :func:`knee`; and the command line ``python -m ams sweep``.
+The modules behind them trust checked inputs:
+
 * :mod:`~ams.adaptive.sweep` - :func:`run` a sweep, the :class:`Sweep` result;
 * :mod:`~ams.adaptive.grid` - its points and which may warm-start which;
 * :mod:`~ams.adaptive.points` - one cached operating point;
@@ -12,9 +18,11 @@ chains, and the sizing of one adaptive spring for a whole operating envelope.
 
 from .. import lazy_exports
 
-__all__ = ["EnvelopeSizing", "Sweep", "SweepTable", "run", "size_amplitude"]
+__all__ = ["EnvelopeSizing", "Sweep", "SweepTable", "adaptive_spring", "knee", "run",
+           "size_amplitude"]
 
 __getattr__, __dir__ = lazy_exports(__name__, {
-    "EnvelopeSizing": "envelope", "Sweep": "sweep", "SweepTable": "table", "run": "sweep",
+    "EnvelopeSizing": "envelope", "Sweep": "sweep", "SweepTable": "table",
+    "adaptive_spring": "envelope", "knee": "envelope", "run": "sweep",
     "size_amplitude": "envelope",
 })

@@ -16,13 +16,10 @@ import re
 from pathlib import Path
 from typing import Any
 
-from ..core.checks import ArgumentTypeError, check_choice
 from ..ocp import OcpConfig
 from ..repro.cache import RESULTS
-from ..springs.kinds import AdaptiveSpring, NoSpring, PrototypeSpring, SineSpring
+from ..springs.kinds import AdaptiveSpring, NoSpring, PrototypeSpring, SineSpring, SpringKind
 from . import sweep
-
-__all__ = ["SPRINGS", "add_parser", "parse_values", "run_command"]
 
 #: Spring kinds by their flag value.
 SPRINGS = ("none", "sine", "adaptive", "prototype")
@@ -50,9 +47,6 @@ def parse_values(text: str, range_kind: str) -> list[float]:
     """The values of a flag: ``x``, ``x,y,...`` or ``a:b:c``; for ``range_kind``
     ``"step"`` c is the step (b included), for ``"count"`` the number of values (b
     excluded). Raises ``argparse.ArgumentTypeError`` (argparse names the flag)."""
-    if not isinstance(text, str):
-        raise ArgumentTypeError(f"text must be a string of values, got {text!r}")
-    check_choice("range_kind", range_kind, ("step", "count"))
     parts = text.split(":")
     if len(parts) == 1:
         values = [_number(t) for t in text.split(",") if t.strip()]
@@ -152,8 +146,9 @@ def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser) -> in
     if args.out.exists() and not args.out.is_dir():
         parser.error(f"--out: {str(args.out)!r} is not a folder")
     unit = 10.0 if args.unit_amplitude is None else args.unit_amplitude
-    kinds = {"none": NoSpring(), "sine": SineSpring(), "prototype": PrototypeSpring(),
-             "adaptive": AdaptiveSpring(unit_amplitude=unit)}
+    kinds: dict[str, SpringKind] = {"none": NoSpring(), "sine": SineSpring(),
+                                    "prototype": PrototypeSpring(),
+                                    "adaptive": AdaptiveSpring(unit_amplitude=unit)}
     try:
         base = OcpConfig(revolutions=args.revolutions, starts=args.starts,
                          torque_limit=args.torque_limit)

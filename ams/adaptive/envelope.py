@@ -7,8 +7,7 @@ A each point is solved as the co-design OCP of Eq. 7-9 with the adaptive spring 
 Eq. 4 at that A (unit phases free, rotor inertia of two units by Eq. 6). The outer
 problem is one dimensional and cheap to tabulate, each inner problem is exactly the
 paper's OCP, and a point that fails stays a failed point instead of blocking a
-coupled NLP of all points (which a multi-scenario NLP over 24 horizons of 2100-3150
-samples would be).
+coupled NLP of all points (one multi-scenario NLP over every point's horizon).
 
 Each point climbs the ladder of candidate amplitudes (:func:`climb`): at the
 smallest A its multistart's starts are solved one by one (``ams.ocp.solve_starts``);
@@ -16,14 +15,13 @@ at each next A every start's solution is carried on with its unit angles, and th
 best solution so far with the unit angles turned so that the larger units give the
 same resultant (Eq. 4 inverse, :func:`carry_over`), a spring torque the larger A can
 always reach, so the tabulated RMS cannot rise with A by more than what the larger
-rotor inertia costs; a path that fails restarts cold from its start design.
-Carried-on starts take about three quarters of the iterations of cold ones. On the
-adaptive-spring chapter's envelope (24 points x 6 amplitudes) the ladder gives the
-same optimum as a cold multistart at every amplitude at all 144 entries; on 20
-amplitudes of small cases (2 revolutions, 2 starts) it missed one optimum that only
-a cold start found, by 0.12 %:
-``method="multistart"`` runs the cold multistart at every amplitude instead. Each
-point's ladder is one joblib task, cached under ``envelope_ladder``; the points
+rotor inertia costs; a path that fails restarts cold from its start design. A
+carried-on start begins near its optimum, so it takes fewer iterations than a cold
+one; it can miss an optimum that only a cold start finds, and
+``method="multistart"`` runs the cold multistart at every amplitude instead (how the
+two compare on the chapter's envelope is a result,
+:func:`ams.results.adaptive_spring.ladder_gap`).
+Each point's ladder is one joblib task, cached under ``envelope_ladder``; the points
 without spring go through :func:`ams.adaptive.sweep.run`.
 
 Figures of the envelope for each A: the weighted mean and the worst-case RMS motor
@@ -47,24 +45,32 @@ from joblib import Parallel, delayed
 from tqdm import tqdm
 
 from .. import ocp
-from ..core.checks import check_bool, check_instance, check_number, check_sequence, check_vector
+from ..core.checks import (
+    check_bool,
+    check_choice,
+    check_instance,
+    check_integer,
+    check_number,
+    check_sequence,
+    check_vector,
+)
 from ..core.params import Setup, setup_or_default
 from ..ocp import OcpConfig, OcpResult
+from ..ocp.guess import start_designs
 from ..repro import cache
-from ..springs import models as springs
+from ..springs.adaptive import adaptive_phases
+from ..springs.inertia import magnet_energy, rotor_inertia
 from ..springs.kinds import AdaptiveSpring, NoSpring
+from ..springs.sine import check_amplitude
 from . import sweep
 from .points import MODEL_CODE, PointStore
-
-__all__ = ["METHODS", "AmplitudeLadder", "EnvelopeSizing", "adaptive_spring", "carry_over",
-           "climb", "knee", "size_amplitude"]
 
 
 def adaptive_spring(unit_amplitude: float, order: int = 2) -> AdaptiveSpring:
     """The adaptive spring of Eq. 4 with units of ``unit_amplitude`` (N m) and the
     rotor inertia of two such units by Eq. 6 (kg m^2)."""
-    springs.check_amplitude(unit_amplitude, "unit_amplitude")
-    inertia = 2 * float(springs.rotor_inertia(unit_amplitude, order))
+    check_amplitude(unit_amplitude, "unit_amplitude")
+    inertia = 2 * float(rotor_inertia(unit_amplitude, order))
     if inertia > 1.0:
         raise ValueError(f"unit_amplitude = {unit_amplitude!r} N m needs a rotor of {inertia:.3g} "
                          "kg m^2 by Eq. 6, beyond any spring of this kind (at most 1 kg m^2)")
@@ -100,21 +106,6 @@ class EnvelopeSizing:
     solves: int
 
 
-def _check_points(points: Sequence[OcpConfig], amplitudes: np.ndarray,
-                  weights: np.ndarray) -> None:
-    check_sequence("points", points, OcpConfig)
-    if not points or not all(isinstance(p, OcpConfig) for p in points):
-        raise ValueError(f"points must be a non-empty sequence of OcpConfig, got {points!r}")
-    if amplitudes.ndim != 1 or amplitudes.size < 2 or not np.all(np.isfinite(amplitudes)) \
-            or np.any(amplitudes <= 0) or np.any(np.diff(amplitudes) <= 0):
-        raise ValueError(f"amplitudes must be at least two increasing finite values > 0 "
-                         f"(N m), got {amplitudes!r}")
-    if weights.shape != (len(points),) or not np.all(np.isfinite(weights)) \
-            or np.any(weights < 0) or weights.sum() <= 0:
-        raise ValueError(f"weights must be {len(points)} finite values >= 0 with a positive "
-                         f"sum, got {weights!r}")
-
-
 #: How :func:`climb` finds each point's solution at each amplitude after the first.
 METHODS = ("ladder", "multistart")
 
@@ -127,14 +118,10 @@ def carry_over(point: OcpConfig, kind: AdaptiveSpring, prev: OcpResult,
     that spring torque stays reachable, so this start can only help; else with
     ``prev``'s unit angles (the resultant grows with the units). None if the solve
     fails."""
-    check_instance("point", point, OcpConfig)
-    check_instance("kind", kind, AdaptiveSpring)
-    check_instance("prev", prev, OcpResult)
-    check_bool("keep", keep)
     design = np.asarray(prev.design, float)
     if keep:
         c = min(float(prev.amplitude), 2 * kind.unit_amplitude)
-        design = np.array(springs.adaptive_phases(c, float(prev.phase), kind.unit_amplitude,
+        design = np.array(adaptive_phases(c, float(prev.phase), kind.unit_amplitude,
                                                   kind.order))
     config = dataclasses.replace(point, spring=kind, design=None)
     try:
@@ -169,7 +156,7 @@ def _paths(config: OcpConfig, kind: AdaptiveSpring, paths: list, setup: Setup | 
     ``cold``; and the number of cold restarts."""
     carried = [None if cold or prev is None else carry_over(config, kind, prev, setup, False)
                for prev in paths]
-    starts = ocp.start_designs(config)
+    starts = start_designs(config)
     carried += [None] * (len(starts) - len(carried))
     lost = [j for j, r in enumerate(carried) if r is None]
     if lost:
@@ -189,14 +176,8 @@ def climb(point: OcpConfig, amplitudes: Sequence[float], setup: Setup | None = N
     costs), and with ``method`` "ladder" each start's path carried on with its unit
     angles (restarted cold from its start design if it fails), with "multistart" a
     cold multistart; the best of these solves is the point's solution there."""
-    check_instance("point", point, OcpConfig)
-    amps = check_vector("amplitudes (N m)", amplitudes, min_size=1)
-    if np.any(amps <= 0) or np.any(np.diff(amps) <= 0):
-        raise ValueError(f"amplitudes must be increasing values > 0 (N m), got {amps!r}")
-    check_bool("compile", compile)
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    order = point.spring.main_order if point.spring.name == "adaptive" else 2
+    amps = np.asarray(amplitudes, dtype=float)
+    order = point.spring.main_order if isinstance(point.spring, AdaptiveSpring) else 2
     t0 = time.perf_counter()
     k_n = amps.size
     rms, cost = np.full(k_n, np.nan), np.full(k_n, np.nan)
@@ -239,18 +220,20 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
     cached under ``root`` (``recompute``: solve again)."""
     check_sequence("points", points, OcpConfig)
     amps = check_vector("amplitudes (N m)", amplitudes, min_size=2)
+    if np.any(amps <= 0) or np.any(np.diff(amps) <= 0):
+        raise ValueError(f"amplitudes must be increasing values > 0 (N m), got {amps!r}")
     w = (np.full(len(points), 1.0) if weights is None
          else check_vector("weights", weights, size=len(points), non_negative=True))
-    _check_points(points, amps, w)
-    check_bool("recompute", recompute)
-    check_bool("progress", progress)
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
-        raise ValueError(f"jobs must be an integer >= 1, got {jobs!r}")
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if w.sum() <= 0:
+        raise ValueError(f"weights must have a positive sum, got {weights!r}")
+    for name, flag in (("recompute", recompute), ("progress", progress)):
+        check_bool(name, flag)
+    jobs = check_integer("jobs", jobs, low=1, high=sweep.MAX_TASKS)
+    check_choice("method", method, METHODS)
     w = w / w.sum()
     s = setup_or_default(setup)
-    order = points[0].spring.main_order if points[0].spring.name == "adaptive" else 2
+    order = points[0].spring.main_order if isinstance(points[0].spring, AdaptiveSpring) else 2
+    adaptive_spring(float(amps[-1]), order)  # the largest rotor must exist (Eq. 6)
 
     none = sweep.run([dataclasses.replace(p, spring=NoSpring(order), design=None)
                       for p in points], setup=s, jobs=jobs, chains=len(points), root=root,
@@ -273,7 +256,8 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
         ladders[i] = lad
         bar.update()
     bar.close()
-    rms = np.array([lad.rms for lad in ladders]).T
+    done = [lad for lad in ladders if lad is not None]  # every point's ladder, in order
+    rms = np.array([lad.rms for lad in done]).T
     rms_none = np.array([np.nan if r is None else r.rms for r in none.results])
     ratio = rms / rms_none[None, :]
     failed = np.sum(~np.isfinite(rms), axis=1)
@@ -283,9 +267,9 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
         rms_none=rms_none, mean_rms=np.sum(w[None, :] * rms, axis=1),
         worst_rms=np.max(rms, axis=1), worst_ratio=np.max(ratio, axis=1),
         all_better=(failed == 0) & np.all(ratio < 1.0, axis=1),
-        magnet_energy=np.array([2 * float(springs.magnet_energy(a, order)) for a in amps]),
+        magnet_energy=np.array([2 * float(magnet_energy(a, order)) for a in amps]),
         rotor_inertia=np.array([adaptive_spring(a, order).rotor_inertia for a in amps]),
-        failed=failed, solves=int(none.solved + sum(ladders[i].solves for i in todo)))
+        failed=failed, solves=int(none.solved + sum(done[i].solves for i in todo)))
 
 
 def knee(sizing: EnvelopeSizing, within: float = 0.01) -> float:
@@ -293,8 +277,7 @@ def knee(sizing: EnvelopeSizing, within: float = 0.01) -> float:
     fraction) of the best mean RMS of the table, by linear interpolation between the
     tabulated amplitudes: the amplitude the envelope asks for when magnets cost."""
     check_instance("sizing", sizing, EnvelopeSizing)
-    check_number("within (fraction)", within, at_most=1.0)
-    if not 0 < within < 1:
+    if not 0 < check_number("within (fraction)", within, at_most=1.0) < 1:
         raise ValueError(f"within must be a fraction in (0, 1), got {within!r}")
     mean = sizing.mean_rms
     if not np.all(np.isfinite(mean)):

@@ -10,12 +10,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..core.checks import ArgumentTypeError, check_instance, check_integer, check_sequence
-from ..ocp import OcpConfig, as_dict, start_designs
+from ..core.checks import ArgumentTypeError, check_instance
+from ..ocp import OcpConfig
+from ..ocp.guess import start_designs
+from ..ocp.problem import as_dict
 from ..repro.cache import canonical
 from ..springs.kinds import SpringKind
-
-__all__ = ["SAME", "chain_tasks", "compatible", "grid", "neighbours", "split_chains"]
 
 #: Two speeds (RPM) or angles (rad) closer than this are the same grid value.
 SAME = 1e-9
@@ -46,8 +46,6 @@ def grid(base: OcpConfig, rpm: Sequence[float] | None = None,
 def compatible(a: OcpConfig, b: OcpConfig) -> bool:
     """True if a solution of ``a`` can warm-start ``b``: the same spring kind and both
     designs free (or both fixed)."""
-    check_instance("a", a, OcpConfig)
-    check_instance("b", b, OcpConfig)
     return a.spring == b.spring and (a.design is None) == (b.design is None)
 
 
@@ -55,8 +53,6 @@ def split_chains(configs: Sequence[OcpConfig], count: int) -> list[list[int]]:
     """The chains of point indices: the list is cut where a point cannot warm-start
     the next (:func:`compatible`), and each such run of points into ``count``
     contiguous, nearly equal chains (so that ``count`` tasks share each kind's work)."""
-    check_sequence("configs", configs, OcpConfig)
-    count = check_integer("count", count, low=1, high=10**6)
     runs: list[list[int]] = []
     for i in range(len(configs)):
         if runs and compatible(configs[runs[-1][-1]], configs[i]):
@@ -75,10 +71,6 @@ def chain_tasks(configs: Sequence[OcpConfig], solved: Sequence[bool],
     the seed, the last solved point before them (None: the first is solved cold).
     The largest tasks come first (points times multistart designs), so that parallel
     workers finish together; the order does not change any result."""
-    check_sequence("configs", configs, OcpConfig)
-    for name, flags in (("solved", solved), ("missing", missing)):
-        check_sequence(name, flags, (bool, np.bool_), min_size=len(configs))
-    count = check_integer("count", count, low=1, high=10**6)
     tasks = []
     for chain in split_chains(configs, count):
         first = next((k for k, i in enumerate(chain) if missing[i]), None)
@@ -115,7 +107,6 @@ def neighbours(configs: Sequence[OcpConfig]) -> list[list[int]]:
     rpm or in theta_init, the next value up and down along that line of the grid
     (theta_init wrapped to one turn, closing the ring when the values go round it),
     that it can warm-start (:func:`compatible`)."""
-    check_sequence("configs", configs, OcpConfig)
     rpm = np.array([c.rpm for c in configs], float)
     theta = np.mod(np.array([c.theta_init for c in configs], float), 2 * np.pi)
     rest = [_rest(c) for c in configs]

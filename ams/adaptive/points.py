@@ -26,19 +26,14 @@ import numpy as np
 
 from .. import ocp
 from ..core import angles, backend, metrics, stagewise
-from ..core.checks import check_bool, check_instance, check_sequence
 from ..core.params import Setup
 from ..drivetrain import linkage
 from ..drivetrain import model as drivetrain
-from ..ocp import OcpConfig, OcpInfeasibleError, OcpResult, OcpSolveError, as_dict
+from ..ocp import OcpConfig, OcpInfeasibleError, OcpResult, OcpSolveError
+from ..ocp.guess import start_designs
+from ..ocp.problem import as_dict
 from ..repro import cache
 from ..springs import kinds as spring_kinds
-from ..springs import models as springs
-
-__all__ = [
-    "MODEL_CODE", "FailedPoint", "GuardCheck", "PointStore", "SolvedPoint", "as_result",
-    "fingerprint", "guard_solve", "run_chain", "solve_point",
-]
 
 
 def _ocp_modules() -> tuple:
@@ -49,7 +44,7 @@ def _ocp_modules() -> tuple:
 #: Modules whose source is part of every point's cache key: the OCP package, the
 #: models it solves and this module (how a point is solved from a neighbour).
 MODEL_CODE = (*_ocp_modules(), angles, backend, drivetrain, linkage, metrics, spring_kinds,
-              springs, stagewise, sys.modules[__name__])
+              stagewise, sys.modules[__name__])
 
 
 @dataclass
@@ -100,21 +95,9 @@ def _warm_result(config: OcpConfig, prev: SolvedPoint) -> OcpResult:
     return dataclasses.replace(prev, design=np.asarray(config.design, float))
 
 
-def _check_point(config: OcpConfig | None, prev: SolvedPoint | None, setup: Setup,
-                 compile: bool, prev_name: str = "prev") -> None:
-    if config is not None:
-        check_instance("config", config, OcpConfig)
-    if prev is not None:
-        check_instance(prev_name, prev, SolvedPoint)
-    check_instance("setup", setup, Setup)
-    check_bool("compile", compile)
-
-
 def solve_point(config: OcpConfig, prev: SolvedPoint | None, setup: Setup,
                 compile: bool) -> SolvedPoint | FailedPoint:
     """Solve one point (warm from ``prev`` if given, cold if that fails)."""
-    check_instance("config", config, OcpConfig)
-    _check_point(config, prev, setup, compile)
     t0, c0 = time.perf_counter(), time.process_time()
     retry = False
     try:
@@ -134,7 +117,7 @@ def solve_point(config: OcpConfig, prev: SolvedPoint | None, setup: Setup,
     fields = {f.name: getattr(result, f.name) for f in dataclasses.fields(OcpResult)}
     iterations = sum(int(s.get("iterations", 0)) for s in result.starts)
     used = prev is not None and not retry and not _multistart_ran(config, result)
-    return SolvedPoint(**fields, warm_from=prev.config if used else None,
+    return SolvedPoint(**fields, warm_from=prev.config if prev is not None and used else None,
                        wall=time.perf_counter() - t0, cpu=time.process_time() - c0,
                        total_iterations=iterations,
                        cold_retry=retry)
@@ -144,7 +127,7 @@ def _multistart_ran(config: OcpConfig, result: OcpResult) -> bool:
     """True if ``result`` came from the multistart (a warm start ``ocp.solve`` did not
     use counts as cold). With a single start design the two cannot be told apart:
     counted as warm."""
-    designs = ocp.start_designs(config)
+    designs = start_designs(config)
     return len(designs) > 1 and len(result.starts) == len(designs) and all(
         np.allclose(s["design0"], d) for s, d in zip(result.starts, designs, strict=True))
 
@@ -153,8 +136,6 @@ def run_chain(seed: SolvedPoint | None, items: list, setup: Setup,
               compile: bool) -> list[tuple[int, SolvedPoint | FailedPoint]]:
     """Solve the missing points of one chain in order; ``items`` are (index, config,
     cached record or None); each point starts from the last solved one."""
-    _check_point(None, seed, setup, compile, "seed")
-    check_sequence("items", items, tuple, min_size=0)
     prev, out = seed, []
     for i, config, record in items:
         if record is None:
@@ -169,9 +150,6 @@ def guard_solve(config: OcpConfig, source: SolvedPoint, setup: Setup,
                 compile: bool) -> tuple[GuardCheck, SolvedPoint | None]:
     """Re-solve ``config`` warm-started from a neighbour's solution ``source``:
     the check and, if it succeeded, the solution."""
-    check_instance("config", config, OcpConfig)
-    check_instance("source", source, SolvedPoint)
-    _check_point(config, source, setup, compile, "source")
     record = solve_point(config, source, setup, compile)
     if isinstance(record, FailedPoint):
         return GuardCheck(False, None, record.status, 0, record.wall), None
@@ -181,7 +159,6 @@ def guard_solve(config: OcpConfig, source: SolvedPoint, setup: Setup,
 
 def fingerprint(result: OcpResult) -> str:
     """A short hash of a solution (design, torque and speed arrays)."""
-    check_instance("result", result, OcpResult)
     h = hashlib.sha256()
     for a in (result.design, result.torque, result.omega):
         h.update(np.ascontiguousarray(a, dtype=float).tobytes())
@@ -195,8 +172,6 @@ class PointStore:
 
     def __init__(self, setup: Setup, root: Path,
                  code: Sequence[ModuleType] = MODEL_CODE) -> None:
-        check_instance("setup", setup, Setup)
-        check_instance("root", root, (str, Path))
         self.setup, self.root, self.code = setup, Path(root), tuple(code)
 
     def get(self, name: str, inputs: dict, kind: type):
@@ -254,5 +229,4 @@ class PointStore:
 
 def as_result(record: SolvedPoint) -> OcpResult:
     """The plain :class:`~ams.ocp.OcpResult` of a solved point."""
-    check_instance("record", record, SolvedPoint)
     return OcpResult(**{f.name: getattr(record, f.name) for f in dataclasses.fields(OcpResult)})

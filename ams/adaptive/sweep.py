@@ -41,12 +41,16 @@ from pathlib import Path
 from joblib import Parallel, delayed
 from tqdm import tqdm
 
-from ..core.checks import check_bool, check_instance, check_sequence
+from ..core.checks import check_bool, check_instance, check_integer, check_sequence
 from ..core.params import Setup, setup_or_default
-from ..ocp import OcpConfig, OcpResult, as_dict
+from ..ocp import OcpConfig, OcpResult
+from ..ocp.problem import as_dict
 from ..repro import cache
 from . import grid as sweep_grid
-from .grid import chain_tasks, compatible, grid, neighbours, split_chains
+from .grid import chain_tasks, neighbours
+from .grid import compatible as compatible
+from .grid import grid as grid
+from .grid import split_chains as split_chains
 from .points import (
     MODEL_CODE,
     FailedPoint,
@@ -58,11 +62,10 @@ from .points import (
 )
 from .table import SweepTable
 
-__all__ = ["GUARD_TOLERANCE", "Sweep", "compatible", "grid", "neighbours", "run",
-           "split_chains"]
-
 #: Relative cost decrease below which a guard re-solve does not replace a point.
 GUARD_TOLERANCE = 1e-9
+#: Largest count of parallel jobs, chains or guard rounds accepted (a typo guard).
+MAX_TASKS = 10**6
 
 
 @dataclass(frozen=True)
@@ -80,18 +83,6 @@ class Sweep:
     wall: float
 
 
-def _check_run_args(configs: Sequence[OcpConfig], jobs: int, n_chains: int | None,
-                    guard_rounds: int) -> None:
-    check_sequence("configs", configs, OcpConfig)
-    if not configs or not all(isinstance(c, OcpConfig) for c in configs):
-        raise ValueError(f"configs must be a non-empty sequence of OcpConfig, got {configs!r}")
-    for name, value in (("jobs", jobs), ("chains", n_chains), ("guard_rounds", guard_rounds)):
-        if value is None and name == "chains":
-            continue
-        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
-
-
 def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
         chains: int | None = None, guard: bool = False, guard_rounds: int = 3,
         recompute: bool = False, root: Path = cache.RESULTS, compile: bool = True,
@@ -103,12 +94,14 @@ def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
     timing);
     ``guard``: re-solve each point from its neighbours' solutions and keep the best;
     ``recompute``: ignore cached points; ``root``: the cache folder."""
-    if setup is not None:
-        check_instance("setup", setup, Setup)
-    check_bool("guard", guard)
-    check_bool("recompute", recompute)
+    check_sequence("configs", configs, OcpConfig)
+    jobs, guard_rounds = (check_integer(name, value, low=1, high=MAX_TASKS)
+                          for name, value in (("jobs", jobs), ("guard_rounds", guard_rounds)))
+    if chains is not None:
+        chains = check_integer("chains", chains, low=1, high=MAX_TASKS)
+    for name, flag in (("guard", guard), ("recompute", recompute)):
+        check_bool(name, flag)
     check_instance("root", root, (str, Path))
-    _check_run_args(configs, jobs, chains, guard_rounds)
     t_start = time.perf_counter()
     configs = tuple(configs)
     s = setup_or_default(setup)

@@ -31,8 +31,6 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["COLUMNS", "SweepTable"]
-
 #: Column names in table order (``design`` is written as design_0, design_1, ...).
 COLUMNS = (
     "rpm", "theta_init", "spring", "fixed_design", "intervals", "torque_limit", "status",

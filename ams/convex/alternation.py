@@ -24,10 +24,9 @@ from .. import ocp
 from ..core.checks import check_instance, check_integer, check_number
 from ..core.params import Setup, default_setup
 from ..ocp import OcpConfig, OcpResult
+from ..springs.kinds import SineSpring
 from .feasible_sets import spring_set
 from .fixed_motion import motion_of, size_spring
-
-__all__ = ["AlternationResult", "alternate"]
 
 
 @dataclass
@@ -56,17 +55,16 @@ def alternate(config: OcpConfig, start: OcpResult | None = None, max_iter: int =
     the amplitude changes by less than ``tol`` N m and the phase by less than ``tol``
     rad, or after ``max_iter`` rounds. ``config`` must have a free order-2 sine
     spring (its torque limit, bounds and horizon are used)."""
-    check_instance("config", config, OcpConfig)
-    if start is not None:
-        check_instance("start", start, OcpResult)
+    for name, value, kind in (("config", config, OcpConfig),
+                              ("start", start, (OcpResult, type(None)))):
+        check_instance(name, value, kind)
     max_iter = check_integer("max_iter", max_iter, low=1, high=10**4)
     check_number("tol (N m, rad)", tol)
-    if config.spring.name != "sine" or config.design is not None:
+    spring = config.spring
+    if not isinstance(spring, SineSpring) or config.design is not None:
         raise ValueError("the alternation sizes a free sine spring: config.spring.name must "
                          f"be 'sine' with design None, got {config.spring.name!r}, "
                          f"design={config.design!r}")
-    if max_iter < 1:
-        raise ValueError(f"max_iter must be >= 1, got {max_iter!r}")
     s = setup if setup is not None else default_setup()
     t0 = time.perf_counter()
     sset = spring_set(config.spring, config.amplitude_max)
@@ -79,8 +77,7 @@ def alternate(config: OcpConfig, start: OcpResult | None = None, max_iter: int =
         r = size_spring(motion_of(current), sset, inertia=max(float(current.spring_inertia), 0.0),
                         torque_limit=config.torque_limit, setup=s)
         # the sizing returns (A, phi); the OCP's sine spring takes its own design vector
-        design = tuple(float(x) for x in config.spring.design(float(r.design[0]),
-                                                              float(r.design[1])))
+        design = tuple(float(x) for x in spring.design(float(r.design[0]), float(r.design[1])))
         fixed = dataclasses.replace(config, design=design, starts=1)
         current = ocp.solve(fixed, s, warm_start=current)
         amps.append(current.amplitude)

@@ -7,7 +7,7 @@ of Eq. 7b fixes the motor torque of every interval once the spring is chosen:
     u_k = [ (omega_{k+1} - omega_k) / Ts - (Q_k / M_k + Q_{k+1} / M_{k+1}) / 2 ]
           / [ (1 / M_k + 1 / M_{k+1}) / 2 ],
 
-with ``Q = T_spring(theta) - C omega - M'/2 omega^2`` (:func:`ams.convex.periodic.path_terms`).
+with ``Q = T_spring(theta) - C omega - M'/2 omega^2`` (:func:`ams.convex.periodic_nlp.path_terms`).
 The spring torque is linear in its Fourier coefficients c, so ``u = u0 + G c`` is
 affine, provided the spring's rotor inertia in M is *held* at a given value (here it
 is; it is not optimised, see :func:`torque_map`). Minimising the Eq. 8a cost
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import cvxpy as cp
 import numpy as np
@@ -36,7 +37,7 @@ from ..core.checks import check_choice, check_instance, check_number, check_vect
 from ..core.params import Setup, default_setup
 from ..ocp import OcpResult
 from ..ocp.problem import MAX_INTERVALS
-from . import periodic as periodic_ocp
+from ..springs.prototype import PrototypeSpring
 from .feasible_sets import (
     SpringSet,
     coefficient_basis,
@@ -45,10 +46,7 @@ from .feasible_sets import (
     recover,
     unit_phases_grid,
 )
-
-__all__ = ["MAX_TORQUE_LIMIT", "ConvexSolveError", "Motion", "SizingProblem", "SizingResult",
-           "OBJECTIVES", "motion_of", "constant_speed_motion", "torque_map", "sizing_problem",
-           "size_spring"]
+from .periodic_nlp import path_terms
 
 OBJECTIVES = ("rms", "peak", "energy")
 DEFAULT_SOLVER = "CLARABEL"
@@ -80,21 +78,12 @@ class Motion:
     def __post_init__(self) -> None:
         th = check_vector("theta (rad)", self.theta, min_size=3)
         check_vector("omega (rad/s)", self.omega, size=th.size)
-        check_number("sample_time (s)", self.sample_time)
-        check_number("theta_init (rad)", self.theta_init, positive=False)
-        check_choice("branch", self.branch, (1, -1))
-        check_choice("direction", self.direction, (1, -1))
-        check_number("alpha (s^2)", self.alpha, allow_zero=True)
-        th, w = np.asarray(self.theta, float), np.asarray(self.omega, float)
-        if th.ndim != 1 or th.shape != w.shape or th.size < 3:
-            raise ValueError(f"theta and omega must be 1-D of equal length >= 3, got "
-                             f"{th.shape} and {w.shape}")
-        if not (np.all(np.isfinite(th)) and np.all(np.isfinite(w))):
-            raise ValueError("theta and omega must be finite")
-        if not (np.isfinite(self.sample_time) and self.sample_time > 0):
-            raise ValueError(f"sample_time must be positive (s), got {self.sample_time!r}")
-        if not self.alpha >= 0:
-            raise ValueError(f"alpha must be >= 0 (s^2), got {self.alpha!r}")
+        for name, value, kw in (("sample_time (s)", self.sample_time, {}),
+                                ("theta_init (rad)", self.theta_init, {"positive": False}),
+                                ("alpha (s^2)", self.alpha, {"allow_zero": True})):
+            check_number(name, value, **kw)
+        for name in ("branch", "direction"):
+            check_choice(name, getattr(self, name), (1, -1))
 
     @property
     def n(self) -> int:
@@ -150,10 +139,10 @@ def motion_of(result) -> Motion:
 def constant_speed_motion(rpm: float, revolutions: float = 1.0, sample_time: float = 5e-4,
                           theta_init: float = 3.3) -> Motion:
     """A cycle at constant speed ``rpm`` over ``revolutions`` turns (theta in rad)."""
-    check_number("rpm (RPM)", rpm)
-    check_number("revolutions", revolutions)
-    check_number("sample_time (s)", sample_time)
-    check_number("theta_init (rad)", theta_init, positive=False)
+    for name, value, positive in (("rpm (RPM)", rpm, True), ("revolutions", revolutions, True),
+                                  ("sample_time (s)", sample_time, True),
+                                  ("theta_init (rad)", theta_init, False)):
+        check_number(name, value, positive=positive)
     if not 2 <= revolutions * 60.0 / rpm / sample_time <= MAX_INTERVALS:
         raise ValueError(f"revolutions = {revolutions!r} at rpm = {rpm!r} with sample_time = "
                          f"{sample_time!r} s must give between 2 and {MAX_INTERVALS} samples")
@@ -169,13 +158,8 @@ def torque_map(motion: Motion, orders: tuple[int, ...], inertia: float,
     """``(u0, G)`` with ``u = u0 + G c`` the motor torque (N m) of every interval along
     the motion for spring coefficients c (N m; see the module doc), with the spring's
     rotor inertia held at ``inertia`` (kg m^2)."""
-    check_instance("motion", motion, Motion)
-    check_number("inertia (kg m^2)", inertia, allow_zero=True)
-    coefficient_basis(motion.theta[:1], orders)  # checks the orders
-    if not (np.isfinite(inertia) and inertia >= 0):
-        raise ValueError(f"inertia must be finite and >= 0 (kg m^2), got {inertia!r}")
     th, w, ts = np.asarray(motion.theta, float), np.asarray(motion.omega, float), motion.sample_time
-    mass, dmass, damp = periodic_ocp.path_terms(th, motion.theta_init, inertia, motion.branch,
+    mass, dmass, damp = path_terms(th, motion.theta_init, inertia, motion.branch,
                                                 motion.direction, setup)
     q0 = -damp * w - 0.5 * dmass * w * w
     inv = 1.0 / mass
@@ -211,12 +195,6 @@ def sizing_problem(motion: Motion, sset: SpringSet, inertia: float, objective: s
                    setup: Setup | None = None) -> SizingProblem:
     """Build (once per motion, inertia, set and objective; then reused) the DPP
     problem; parameters: torque_limit (N m), bounds (N m per order), budget (J)."""
-    check_instance("motion", motion, Motion)
-    check_instance("sset", sset, SpringSet)
-    check_number("inertia (kg m^2)", inertia, allow_zero=True)
-    check_choice("objective", objective, OBJECTIVES)
-    if objective not in OBJECTIVES:
-        raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
     s = setup if setup is not None else default_setup()
     key = (np.asarray(motion.theta, float).tobytes(), np.asarray(motion.omega, float).tobytes(),
            motion.sample_time, motion.theta_init, motion.branch, motion.direction, motion.alpha,
@@ -245,7 +223,7 @@ def sizing_problem(motion: Motion, sset: SpringSet, inertia: float, objective: s
     cons = [cp.abs(u) <= par["torque_limit"]]
     cons += constraints(c, sset, par.get("bounds"), par.get("budget"))
     prob = cp.Problem(cp.Minimize(cost), cons)
-    if not prob.is_dcp(dpp=True):
+    if not prob.is_dpp():
         raise RuntimeError("the Level-1 problem is not DPP")
     if len(_PROBLEMS) >= MAX_PROBLEMS:
         _PROBLEMS.pop(next(iter(_PROBLEMS)))
@@ -271,14 +249,6 @@ def _best_unit_phases(evaluate, sset: SpringSet, start: np.ndarray, start_cost: 
     return best_p, design_coefficients(best_p, sset), best_c
 
 
-def _check(name: str, value: float, positive: bool = False) -> float:
-    v = float(value)
-    if not np.isfinite(v) or v < 0 or (positive and v == 0):
-        expected = "> 0" if positive else ">= 0"
-        raise ValueError(f"{name} must be finite and {expected}, got {value!r}")
-    return v
-
-
 def size_spring(motion: Motion, sset: SpringSet, inertia: float = 0.0, objective: str = "rms",
                 torque_limit: float = 20.0, budget: float | None = None,
                 bounds: tuple[float, ...] | None = None, solver: str = DEFAULT_SOLVER,
@@ -290,33 +260,34 @@ def size_spring(motion: Motion, sset: SpringSet, inertia: float = 0.0, objective
     bounds (N m) replacing ``sset.amplitudes``. Raises ``ValueError`` for bad inputs and
     :class:`ConvexSolveError` (cvxpy's status) if the problem is infeasible or the
     solver fails; no number is returned then."""
-    check_instance("motion", motion, Motion)
-    check_instance("sset", sset, SpringSet)
-    check_number("inertia (kg m^2)", inertia, allow_zero=True)
-    check_choice("objective", objective, OBJECTIVES)
-    check_number("torque_limit (N m)", torque_limit, at_most=MAX_TORQUE_LIMIT)
-    if budget is not None:
-        check_number("budget (J)", budget, allow_zero=True)
+    records: tuple[tuple[str, object, type], ...] = (("motion", motion, Motion),
+                                                     ("sset", sset, SpringSet))
+    for name, record, kind in records:
+        check_instance(name, record, kind)
+    limits: tuple[tuple[str, float | None, dict[str, Any]], ...] = (
+        ("inertia (kg m^2)", inertia, {"allow_zero": True}),
+        ("torque_limit (N m)", torque_limit, {"at_most": MAX_TORQUE_LIMIT}),
+        ("budget (J)", budget, {"allow_zero": True}))
+    for name, number, kw in limits:
+        if number is not None or name != "budget (J)":  # budget None: the set has none
+            check_number(name, number, **kw)
     if bounds is not None:
         bounds = tuple(check_vector("bounds (N m)", bounds, size=len(sset.orders),
                                     min_size=0, non_negative=True))
-    check_choice("solver", solver, cp.installed_solvers())
+    for name, choice, options in (("objective", objective, OBJECTIVES),
+                                  ("solver", solver, cp.installed_solvers())):
+        check_choice(name, choice, options)
     s = setup if setup is not None else default_setup()
-    _check("torque_limit", torque_limit, positive=True)
-    if sset.budget:
-        if budget is None:
-            raise ValueError("this spring set has a magnet-energy budget: give budget (J)")
-        _check("budget", budget)
+    if sset.budget and budget is None:
+        raise ValueError("this spring set has a magnet-energy budget: give budget (J)")
     amps = tuple(sset.amplitudes) if bounds is None else tuple(bounds)
-    if len(amps) != len(sset.orders):
-        raise ValueError(f"bounds {amps} must have one entry per order {sset.orders}")
     sp = sizing_problem(motion, sset, inertia, objective, s)
     u0, g, ts = sp.u0, sp.g, motion.sample_time
     p = sp.params
     p["torque_limit"].value = float(torque_limit)
     if "bounds" in p:
-        p["bounds"].value = np.array([_check("bounds", a) if a is not None else 0.0 for a in amps])
-    if "budget" in p:
+        p["bounds"].value = np.array([float(a) if a is not None else 0.0 for a in amps])
+    if "budget" in p and budget is not None:  # a budget set has refused budget None
         p["budget"].value = float(budget)
     t0 = time.perf_counter()
     try:
@@ -347,7 +318,7 @@ def size_spring(motion: Motion, sset: SpringSet, inertia: float = 0.0, objective
     nearest, ncoef = recover(c, sset, weight=g.T @ g)
     nearest_cost, u = evaluate(ncoef)
     design, dcoef, cost = nearest, ncoef, nearest_cost
-    if sset.kind == "prototype":
+    if isinstance(sset.spring, PrototypeSpring):
         design, dcoef, cost = _best_unit_phases(evaluate, sset, nearest, nearest_cost)
         _, u = evaluate(dcoef)
     if not np.isfinite(cost):

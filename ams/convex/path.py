@@ -47,9 +47,7 @@ from ..core.params import Setup, default_setup
 from . import periodic as po
 from .feasible_sets import SpringSet, coefficient_basis, constraints, recover
 from .fixed_motion import ConvexSolveError
-
-__all__ = ["PathBound", "PathProblem", "path_problem", "solve_bound", "tighten",
-           "SURROGATES", "CLARABEL_OPTIONS", "CLARABEL_RETRIES"]
+from .periodic_nlp import path_terms
 
 SURROGATES = ("shared", "free")
 #: CLARABEL's tolerances (its defaults, written out): the dual objective is a bound
@@ -59,7 +57,8 @@ CLARABEL_OPTIONS = {"tol_gap_abs": 1e-8, "tol_gap_rel": 1e-8, "tol_feas": 1e-8,
 #: Settings tried in turn until CLARABEL reports "Solved" (same tolerances): a
 #: nearly degenerate instance that stalls at "AlmostSolved" usually solves without
 #: equilibration or with a smaller static regularisation.
-CLARABEL_RETRIES = ({}, {"equilibrate_enable": False}, {"static_regularization_constant": 1e-7})
+CLARABEL_RETRIES: tuple[dict[str, float | bool], ...] = (
+    {}, {"equilibrate_enable": False}, {"static_regularization_constant": 1e-7})
 
 
 @dataclass
@@ -108,7 +107,7 @@ def _terms(config: po.PeriodicConfig, setup: Setup) -> dict:
     """Grid data: h (rad), omega_mean (rad/s) and, at the interval midpoints, the
     coefficients of beta's difference, beta's sum and nu in the path dynamics (N m)."""
     _, mids, h = po.grid_angles(config)
-    mass, dmass, damp = po.path_terms(mids, config.theta_init, config.held_inertia(setup),
+    mass, dmass, damp = path_terms(mids, config.theta_init, config.held_inertia(setup),
                                       config.branch, config.direction, setup)
     w = config.mean_speed
     return {"h": h, "w": w, "mass": mass * w * w / (2 * h), "dmass": dmass * w * w / 4,
@@ -122,14 +121,6 @@ def path_problem(config: po.PeriodicConfig, sset: SpringSet, surrogate: str = "s
     grid problem of ``config`` (see the module doc) with node bands beta_lo/hi
     (dimensionless: omega^2 / omega_mean^2 per node; default: the speed band squared
     over omega_mean^2). Torques of the problem in N m, energies in J."""
-    check_instance("config", config, po.PeriodicConfig)
-    check_instance("sset", sset, SpringSet)
-    check_choice("surrogate", surrogate, SURROGATES)
-    for name, band in (("beta_lo", beta_lo), ("beta_hi", beta_hi)):
-        if band is not None:
-            check_vector(name, band, size=config.points, non_negative=True)
-    if surrogate not in SURROGATES:
-        raise ValueError(f"surrogate must be one of {SURROGATES}, got {surrogate!r}")
     s = setup if setup is not None else default_setup()
     k, m = config.points, sset.size
     w = config.mean_speed
@@ -212,9 +203,12 @@ def solve_bound(config: po.PeriodicConfig, sset: SpringSet, surrogate: str = "sh
     :class:`ams.convex.fixed_motion.ConvexSolveError` unless the solver
     reports "Solved" (with given bands, after retrying with bands widened by up to
     1e-4, which keeps the relaxation valid)."""
-    check_instance("config", config, po.PeriodicConfig)
-    check_instance("sset", sset, SpringSet)
+    for name, value, kind in (("config", config, po.PeriodicConfig), ("sset", sset, SpringSet)):
+        check_instance(name, value, kind)
     check_choice("surrogate", surrogate, SURROGATES)
+    for name, band in (("beta_lo", beta_lo), ("beta_hi", beta_hi)):
+        if band is not None:
+            check_vector(name, band, size=config.points, non_negative=True)
     pp = path_problem(config, sset, surrogate, beta_lo, beta_hi, setup)
     status, primal, dual, wall = _solve_conic(pp.problem)
     if status != "Solved" and beta_lo is not None and beta_hi is not None:
@@ -251,15 +245,11 @@ def tighten(config: po.PeriodicConfig, sset: SpringSet, feasible_cost: float,
     relaxed outwards by 1e-6 against solver tolerance and only accepted from a
     "Solved" solve (otherwise the node keeps its band). Returns the node bands
     (beta_lo, beta_hi)."""
-    check_instance("config", config, po.PeriodicConfig)
-    check_instance("sset", sset, SpringSet)
-    check_number("feasible_cost (N m)", feasible_cost)
-    check_number("margin (fraction)", margin)
+    for name, value, kind in (("config", config, po.PeriodicConfig), ("sset", sset, SpringSet)):
+        check_instance(name, value, kind)
+    for name, number in (("feasible_cost (N m)", feasible_cost), ("margin (fraction)", margin)):
+        check_number(name, number)
     rounds = check_integer("rounds", rounds, low=1, high=100)
-    if not (np.isfinite(feasible_cost) and feasible_cost > 0):
-        raise ValueError(f"feasible_cost must be positive and finite, got {feasible_cost!r}")
-    if not margin > 0:
-        raise ValueError(f"margin must be > 0, got {margin!r}")
     k = config.points
     lo_w, hi_w = config.speed_band()
     w = config.mean_speed

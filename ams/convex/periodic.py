@@ -8,25 +8,14 @@ at a given value (``spring_inertia``) rather than following Eq. 6, so that the
 problem is the same one the convex relaxation of :mod:`ams.convex.path` bounds.
 Cost: ``int T_motor^2 dt`` (no torque-rate term).
 
-* :func:`solve_time_domain` -- as the paper's OCP: states (theta, omega) at
-  ``t_k = k T/N``, zero-order-hold torque, the trapezoidal step of Eq. 7b,
-  ``omega_N = omega_0``, ``theta_0 = 0``, ``theta_N = 2 pi revolutions``;
-* :func:`solve_grid` -- on the crank-angle grid of the relaxation: nodes
-  ``theta_i = i h`` (i = 0..K-1, periodic), ``b_i = omega^2`` at the nodes, one
-  torque ``u_i`` and one speed ``v_i = sqrt((b_i + b_{i+1}) / 2)`` per interval;
-  per interval (at its midpoint angle ``theta_m``) the path form of the reduced
-  model
+* :func:`solve_time_domain` -- as the paper's OCP, in time (trapezoidal step of Eq. 7b);
+* :func:`solve_grid` -- on the crank-angle grid of the relaxation.
 
-      M(theta_m) (b_{i+1} - b_i) / (2 h) + M'(theta_m) (b_i + b_{i+1}) / 4
-          + C(theta_m) v_i = u_i + T_spring(theta_m),
-
-  the interval's time ``h / v_i`` (cumulated in tau, ``tau_K = T``) and cost
-  ``u_i^2 h / v_i``. ``M = J_c + J_l r^2`` (kg m^2), ``M' = dM/dtheta_motor``,
-  ``C = c_c + c_l r^2`` (N m s/rad), see :func:`path_terms`.
-
-Both are built with :func:`ams.core.stagewise.build` once per structure; a free design
-is found by a multistart over the spring phase. A solve IPOPT does not report as
-successful raises :class:`PeriodicSolveError` with IPOPT's status.
+The two transcriptions and the model's terms are in :mod:`ams.convex.periodic_nlp`.
+Both are built once per structure; a free design is found by a multistart over the
+spring phase. A solve IPOPT does not report as successful raises
+:class:`PeriodicSolveError` with IPOPT's status. The settings are checked when a
+:class:`PeriodicConfig` is built.
 """
 
 from __future__ import annotations
@@ -34,27 +23,16 @@ from __future__ import annotations
 import dataclasses
 import time
 from dataclasses import dataclass, field
-from functools import cache
-from typing import Any
 
 import casadi as ca
 import numpy as np
 
-from ..core import backend as bk
-from ..core import metrics, stagewise
-from ..core.checks import check_choice, check_finite, check_instance, check_integer, check_number
+from ..core import metrics
+from ..core.checks import check_instance, check_integer, check_number, check_vector
 from ..core.params import Setup, setup_or_default
-from ..drivetrain import linkage as lk
 from ..ocp.problem import MAX_INTERVALS
-from ..springs.kinds import KINDS_TUPLE, SineSpring, SpringKind
-
-__all__ = ["PeriodicConfig", "PeriodicResult", "PeriodicSolveError", "path_terms",
-           "design_space", "solve_grid", "solve_time_domain", "grid_angles", "resultant"]
-
-IPOPT_OPTIONS = {"ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-10,
-                 "ipopt.constr_viol_tol": 1e-10,
-                 "ipopt.mu_strategy": "adaptive", "ipopt.max_iter": 2000,
-                 "ipopt.linear_solver": "mumps", "print_time": False}
+from ..springs.kinds import KINDS_TUPLE, NoSpring, SineSpring, SpringKind
+from .periodic_nlp import grid_solver, path_terms, time_solver
 
 
 class PeriodicSolveError(RuntimeError):
@@ -95,10 +73,14 @@ class PeriodicConfig:
     starts: int = 4
 
     def __post_init__(self) -> None:
-        for name in ("rpm", "torque_limit", "sample_time", "amplitude_max", "amplitude_min"):
-            check_number(name, getattr(self, name), allow_zero=name == "amplitude_min")
-        check_number("theta_init (rad)", self.theta_init, positive=False)
-        check_number("tolerance", self.tolerance, at_most=1.0 - 1e-12)  # in (0, 1)
+        for name, label, kw in (
+                ("rpm", "rpm", {}), ("torque_limit", "torque_limit (N m)", {}),
+                ("sample_time", "sample_time (s)", {}),
+                ("amplitude_max", "amplitude_max (N m)", {}),
+                ("amplitude_min", "amplitude_min (N m)", {"allow_zero": True}),
+                ("theta_init", "theta_init (rad)", {"positive": False}),
+                ("tolerance", "tolerance", {"at_most": 1.0 - 1e-12})):  # tolerance in (0, 1)
+            check_number(label, getattr(self, name), **kw)
         for name in ("branch", "direction"):
             if isinstance(getattr(self, name), bool) or getattr(self, name) not in (1, -1):
                 raise ValueError(f"{name} must be +1 or -1, got {getattr(self, name)!r}")
@@ -106,8 +88,8 @@ class PeriodicConfig:
         for name, low, high in (("revolutions", 1, 1000), ("points", 8, MAX_INTERVALS),
                                 ("starts", 1, 1000)):
             check_integer(name, getattr(self, name), low, high)
-        if self.design is not None and check_finite("design", self.design).shape != (2,):
-            raise ValueError(f"design must be None or 2 numbers, got {self.design!r}")
+        if self.design is not None:
+            check_vector("design", self.design, size=2)
         inertia = 0.0 if self.spring_inertia is None else self.spring_inertia
         check_number("spring_inertia (kg m^2)", inertia, allow_zero=True)
         if self.cycle_time / self.sample_time > MAX_INTERVALS:
@@ -115,7 +97,8 @@ class PeriodicConfig:
         if not 0 <= self.amplitude_min <= self.amplitude_max:
             raise ValueError(f"need 0 <= amplitude_min <= amplitude_max, got "
                              f"{self.amplitude_min!r}, {self.amplitude_max!r}")
-        if self.spring_inertia is None and self.design is None and self.spring.name == "sine":
+        if self.spring_inertia is None and self.design is None and isinstance(self.spring,
+                                                                                SineSpring):
             raise ValueError("a free sine spring needs a held spring_inertia (kg m^2)")
 
     mean_speed = property(lambda self: self.rpm * 2 * np.pi / 60.0, doc="Mean crank speed, rad/s.")
@@ -128,8 +111,6 @@ class PeriodicConfig:
         """The held spring-rotor inertia in kg m^2."""
         if self.spring_inertia is not None:
             return float(self.spring_inertia)
-        if self.spring.name == "none":
-            return 0.0
         p = np.zeros(2) if self.design is None else np.asarray(self.design, float)
         return float(self.spring.inertia(p, setup))
 
@@ -167,48 +148,21 @@ class PeriodicResult:
 
 
 # ------------------------------------------------------------------ model terms
-def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direction: int = 1,
-               setup: Setup | None = None) -> tuple[Any, Any, Any]:
-    """``(M, M', C)`` of the reduced model at motor angle theta (rad), Eq. 5 reduced:
-    ``M omega' + M'/2 omega^2 + C omega = T_motor + T_spring`` with ``M = J_motor +
-    J_crank + inertia + J_l r^2`` (kg m^2), ``M' = dM/dtheta = 2 direction J_l r r'``
-    and ``C = c_c + c_l r^2`` (N m s/rad); numpy or CasADi."""
-    s = setup_or_default(setup)
-    if not bk.is_symbolic(theta, theta_init, inertia):
-        theta = check_finite("theta (rad)", theta)
-        check_number("theta_init (rad)", theta_init, positive=False)
-        check_number("inertia (kg m^2)", inertia, allow_zero=True)
-    check_choice("direction", direction, (1, -1))
-    if s.table is not None or s.coulomb is not None:
-        raise ValueError("the periodic OCP models the four-bar without Coulomb friction; "
-                         "this setup has a table load or Coulomb friction")
-    kin = lk.kinematics(theta_init + direction * theta, s.linkage, branch)
-    r, dr = kin.ratio, kin.ratio_slope
-    jl = s.load.inertia
-    mass = s.motor.inertia + s.linkage.crank_inertia + inertia + jl * r * r
-    return mass, 2 * direction * jl * r * dr, s.linkage.crank_damping + s.load.damping * r * r
-
-
 def resultant(design: np.ndarray, spring: SpringKind) -> tuple[float, float]:
     """Amplitude (N m) and phase (rad, one period) of the spring's main order."""
-    check_instance("spring", spring, KINDS_TUPLE)
-    if check_finite("design", design).shape != (spring.n_design,):
-        raise ValueError(f"design must have {spring.n_design} entries, got {design!r}")
     return spring.resultant(np.asarray(design, float))
 
 
 def design_space(config: PeriodicConfig) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
     """Bounds (lb, ub) of the design p and the multistart's initial designs."""
-    check_instance("config", config, PeriodicConfig)
-    kind = config.spring.name
-    if kind == "none":
+    if isinstance(config.spring, NoSpring):
         return np.zeros(2), np.zeros(2), [np.zeros(2)]
     if config.design is not None:
         d = np.asarray(config.design, float)
         return d.copy(), d.copy(), [d.copy()]
     n = config.spring.main_order
     phases = np.arange(config.starts) * np.pi / n / config.starts
-    if kind == "sine":
+    if isinstance(config.spring, SineSpring):
         a0 = max(config.amplitude_max / 4, config.amplitude_min)
         starts = [np.array([a0, ph]) for ph in phases]
         return (np.array([config.amplitude_min, -np.inf]), np.array([config.amplitude_max, np.inf]),
@@ -220,63 +174,10 @@ def design_space(config: PeriodicConfig) -> tuple[np.ndarray, np.ndarray, list[n
 
 def grid_angles(config: PeriodicConfig) -> tuple[np.ndarray, np.ndarray, float]:
     """Nodes (K,), interval midpoints (K,) in rad and the step h (rad) of the grid."""
-    check_instance("config", config, PeriodicConfig)
     k = config.points
     h = 2 * np.pi * config.revolutions / k
     nodes = h * np.arange(k)
     return nodes, nodes + h / 2, h
-
-
-# ------------------------------------------------------------------ builders
-@cache
-def _grid_solver(points: int, h: float, spring: SpringKind, branch: int, direction: int,
-                 setup: Setup) -> tuple[ca.Function, int]:
-    v = ca.SX.sym("v", 7)  # b_i, u_i, tau_i, b_i+1, tau_i+1, p0, p1
-    d = ca.SX.sym("d", 1)  # midpoint angle
-    par = ca.SX.sym("P", 2)  # theta_init, held inertia
-    b0, u, t0, b1, t1, p = v[0], v[1], v[2], v[3], v[4], v[5:7]
-    mass, dmass, damp = path_terms(d[0], par[0], par[1], branch, direction, setup)
-    speed = ca.sqrt((b0 + b1) / 2)
-    res = (mass * (b1 - b0) / (2 * h) + dmass * (b0 + b1) / 4 + damp * speed - u
-           - spring.torque(d[0], p))
-    stage = ca.Function("ams_periodic_grid", [v, d, par],
-                        [u * u * h / speed, ca.vertcat(res, (t1 - t0 - h / speed) / h)])
-    i = np.arange(points)
-    nxt = (i + 1) % points
-    tau_next = np.where(i + 1 < points, 4 + 3 * (i + 1), 2 + 3 * points)
-    index = np.stack([2 + 3 * i, 3 + 3 * i, 4 + 3 * i, 2 + 3 * nxt, tau_next,
-                      np.zeros_like(i), np.ones_like(i)], axis=1)
-    n_w = 2 + 3 * points + 1
-    data = (h * np.arange(points) + h / 2)[None, :]
-    nlp = stagewise.build(stage, index, n_w, data, n_par=2, compile=False)
-    opts = dict(IPOPT_OPTIONS, grad_f=nlp.grad_f, jac_g=nlp.jac_g, hess_lag=nlp.hess_lag)
-    return ca.nlpsol("ams_periodic_grid", "ipopt", nlp.nlp, opts), n_w
-
-
-@cache
-def _time_solver(n: int, ts: float, spring: SpringKind, branch: int, direction: int,
-                 setup: Setup) -> tuple[ca.Function, int]:
-    v = ca.SX.sym("v", 7)  # theta_k, omega_k, u_k, theta_k+1, omega_k+1, p0, p1
-    d = ca.SX.sym("d", 1)
-    par = ca.SX.sym("P", 2)
-
-    def rhs(th: Any, w: Any, u: Any, p: Any) -> Any:
-        mass, dmass, damp = path_terms(th, par[0], par[1], branch, direction, setup)
-        return (u + spring.torque(th, p) - damp * w - dmass / 2 * w * w) / mass
-
-    th0, w0, u, th1, w1, p = v[0], v[1], v[2], v[3], v[4], v[5:7]
-    g = ca.vertcat((th1 - th0) / ts - (w0 + w1) / 2,
-                   (w1 - w0) / ts - (rhs(th0, w0, u, p) + rhs(th1, w1, u, p)) / 2)
-    stage = ca.Function("ams_periodic_time", [v, d, par], [ts * u * u + 0 * d[0], g])
-    k = np.arange(n)
-    w_next = np.where(k + 1 < n, 3 + 3 * (k + 1), 3)  # omega_N is omega_0 (periodic)
-    th_next = np.where(k + 1 < n, 2 + 3 * (k + 1), 2 + 3 * n)
-    index = np.stack([2 + 3 * k, 3 + 3 * k, 4 + 3 * k, th_next, w_next,
-                      np.zeros_like(k), np.ones_like(k)], axis=1)
-    n_w = 2 + 3 * n + 1
-    nlp = stagewise.build(stage, index, n_w, np.zeros((1, n)), n_par=2, compile=False)
-    opts = dict(IPOPT_OPTIONS, grad_f=nlp.grad_f, jac_g=nlp.jac_g, hess_lag=nlp.hess_lag)
-    return ca.nlpsol("ams_periodic_time", "ipopt", nlp.nlp, opts), n_w
 
 
 # ------------------------------------------------------------------ solving
@@ -329,7 +230,7 @@ def solve_grid(config: PeriodicConfig, setup: Setup | None = None,
     s = setup_or_default(setup)
     nodes, mids, h = grid_angles(config)
     k = config.points
-    solver, n_w = _grid_solver(k, h, config.spring, config.branch, config.direction, s)
+    solver, n_w = grid_solver(k, h, config.spring, config.branch, config.direction, s)
     lo, hi = config.speed_band()
     lbw, ubw = np.full(n_w, -np.inf), np.full(n_w, np.inf)
     plb, pub, starts = design_space(config)
@@ -376,7 +277,7 @@ def solve_time_domain(config: PeriodicConfig, setup: Setup | None = None) -> Per
     s = setup_or_default(setup)
     n = config.intervals
     ts = config.cycle_time / n
-    solver, n_w = _time_solver(n, ts, config.spring, config.branch, config.direction, s)
+    solver, n_w = time_solver(n, ts, config.spring, config.branch, config.direction, s)
     lo, hi = config.speed_band()
     lbw, ubw = np.full(n_w, -np.inf), np.full(n_w, np.inf)
     plb, pub, starts = design_space(config)

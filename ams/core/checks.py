@@ -16,10 +16,6 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["MAX_ORDER", "ArgumentTypeError", "check_bool", "check_choice", "check_finite",
-           "check_instance", "check_integer", "check_number", "check_sequence",
-           "check_vector"]
-
 #: Largest harmonic order or pole-pair number accepted (a typo guard; far above any spring).
 MAX_ORDER = 10**6
 
@@ -85,9 +81,11 @@ def check_integer(name: str, value: Any, low: int | None = None, high: int | Non
 
 
 def check_choice(name: str, value: Any, options: Collection) -> Any:
-    """``value`` if it is one of ``options``; ``ValueError`` otherwise."""
+    """``value`` if it is one of ``options``; ``ValueError`` otherwise (a bool is not taken
+    for 1 or 0 unless ``options`` hold a bool)."""
     try:
-        ok = value in options
+        ok = value in options and (not isinstance(value, bool | np.bool_)
+                                   or any(isinstance(o, bool | np.bool_) for o in options))
     except TypeError:
         ok = False
     if not ok:
@@ -111,14 +109,17 @@ def check_bool(name: str, value: Any) -> bool:
 
 
 def check_vector(name: str, value: Any, size: int | None = None, min_size: int = 1,
-                 non_negative: bool = False) -> np.ndarray:
+                 non_negative: bool = False, bound: float | None = None) -> np.ndarray:
     """``value`` as a finite 1-D float array (of ``size`` entries, if given, else at
-    least ``min_size``); errors as :func:`check_finite`, and ``ValueError`` naming the
-    shape expected."""
+    least ``min_size``; within +-``bound``, if given: a guard against unit slips); errors
+    as :func:`check_finite`, and ``ValueError`` naming the shape or the bound expected."""
     arr = check_finite(name, value, non_negative)
     if arr.ndim != 1 or (size is not None and arr.size != size) or arr.size < min_size:
         want = f"{size} entries" if size is not None else f"at least {min_size} entries"
         raise ValueError(f"{name} must be a vector of {want}, got shape {arr.shape}")
+    if bound is not None and np.max(np.abs(arr)) > bound:
+        raise ValueError(f"{name} must stay within +-{bound:g}, got a largest |value| of "
+                         f"{np.max(np.abs(arr)):.3g}")
     return arr
 
 

@@ -26,9 +26,6 @@ import casadi as ca
 
 from .params import ROOT
 
-__all__ = ["JIT_DIR", "claim", "compile_function", "compile_library", "jit_dir",
-           "library_path", "load_library"]
-
 #: The default library cache directory (``$AMS_JIT_DIR`` overrides it, see :func:`jit_dir`).
 JIT_DIR = ROOT / ".cache" / "ams_jit"
 #: A build claim older than this (s) is taken to be left by a process that died.
@@ -118,21 +115,20 @@ def claim(lib: Path) -> bool:
     return True
 
 
-def compile_function(fn: ca.Function, directory: Path | None = None, reverse: bool = False,
-                     key: str | None = None) -> ca.Function:
-    """Compile a CasADi function to a shared library and load it back; returns ``fn``
-    itself if no C compiler is found. The library is cached under a hash of ``key``
+def function_library(fn: ca.Function, directory: Path | None = None, reverse: bool = False,
+                     key: str | None = None) -> Path | None:
+    """The shared library of the CasADi function ``fn`` (compiled now unless cached),
+    or None if no C compiler is found. The library is cached under a hash of ``key``
     if given, else of the generated C source. ``reverse=True`` also compiles its
-    first-order reverse derivative, so that CasADi can differentiate the compiled
-    function once (nlpsol does, for the multipliers)."""
+    first-order reverse derivative."""
     cc = _compiler()
     if cc is None:
-        return fn
+        return None
     directory = directory or jit_dir()
     if key is not None:
         lib = library_path(fn.name(), f"{key} reverse={reverse}", directory)
         if lib.exists():
-            return ca.external(fn.name(), str(lib))
+            return lib
     cg = ca.CodeGenerator(f"{fn.name()}.c", {"with_header": False})
     cg.add(fn)
     if reverse:
@@ -143,4 +139,14 @@ def compile_function(fn: ca.Function, directory: Path | None = None, reverse: bo
         lib = directory / f"{fn.name()}_{digest}.so"
     if not lib.exists():
         _compile_source(source, lib, cc, ("-O2",))
-    return ca.external(fn.name(), str(lib))
+    return lib
+
+
+def compile_function(fn: ca.Function, directory: Path | None = None, reverse: bool = False,
+                     key: str | None = None) -> ca.Function:
+    """Compile a CasADi function to a shared library (:func:`function_library`) and load
+    it back; returns ``fn`` itself if no C compiler is found. ``reverse=True`` also
+    compiles its first-order reverse derivative, so that CasADi can differentiate the
+    compiled function once (nlpsol does, for the multipliers)."""
+    lib = function_library(fn, directory, reverse, key)
+    return fn if lib is None else ca.external(fn.name(), str(lib))

@@ -31,10 +31,7 @@ from typing import Any
 import numpy as np
 
 from . import backend as bk
-from .checks import ArgumentTypeError, check_finite, check_instance, check_integer, check_number
-
-__all__ = ["Coulomb", "LoadTerms", "MIN_SAMPLES", "TableLoad", "coulomb_torque",
-           "evaluate", "fourier_coefficients", "grid"]
+from .checks import ArgumentTypeError, check_finite, check_integer, check_number
 
 #: Fewest samples of one revolution a table may have.
 MIN_SAMPLES = 16
@@ -42,7 +39,6 @@ MIN_SAMPLES = 16
 
 def grid(n: int) -> np.ndarray:
     """The table's shaft angles ``2 pi k / n``, k = 0..n-1 (rad)."""
-    n = check_integer("n (samples)", n, low=1, high=10**7)
     return 2 * np.pi * np.arange(n) / n
 
 
@@ -71,9 +67,10 @@ class TableLoad:
             if len(getattr(self, name)) != n:
                 raise ValueError(f"table: {name} has {len(getattr(self, name))} samples, "
                                  f"inertia has {n}")
-        check_finite("table inertia (kg m^2)", self.inertia, non_negative=True)
-        check_finite("table torque (N m)", self.torque)
-        check_finite("table damping (N m s/rad)", self.damping, non_negative=True)
+        for name, value, non_negative in (("inertia (kg m^2)", self.inertia, True),
+                                          ("torque (N m)", self.torque, False),
+                                          ("damping (N m s/rad)", self.damping, True)):
+            check_finite(f"table {name}", value, non_negative)
         check_integer("harmonics", self.harmonics, 1, (n - 1) // 2)
 
     @property
@@ -98,10 +95,6 @@ class Coulomb:
 def coulomb_torque(omega: Any, friction: Coulomb | None) -> Any:
     """Friction torque on the shaft in N m at speed omega (rad/s): ``-T_c tanh(omega /
     omega_s)`` (0 if ``friction`` is None)."""
-    if friction is not None:
-        check_instance("friction", friction, Coulomb)
-    if not bk.is_symbolic(omega):
-        omega = check_finite("omega (rad/s)", omega)
     if friction is None:
         return 0.0 * omega
     return -friction.torque * bk.tanh(omega / friction.speed)
@@ -122,11 +115,6 @@ def fourier_coefficients(samples: Any, harmonics: int) -> tuple[float, np.ndarra
     """``(a0, a, b)`` of ``a0 + sum_k a_k cos(k theta) + b_k sin(k theta)``, k = 1..
     harmonics, fitted by least squares to samples on :func:`grid` (the truncated DFT;
     the coefficients have the samples' unit, theta in rad)."""
-    samples = check_finite("samples", samples)
-    if samples.ndim != 1 or samples.size < 3:
-        raise ValueError(f"samples must be a vector of at least 3 values, got shape "
-                         f"{samples.shape}")
-    harmonics = check_integer("harmonics", harmonics, 1, (samples.size - 1) // 2)
     y = np.asarray(samples, dtype=float)
     c = np.fft.rfft(y) / y.size
     return float(c[0].real), 2 * c[1:harmonics + 1].real, -2 * c[1:harmonics + 1].imag
@@ -150,9 +138,6 @@ def _series(theta: Any, coefficients: list[tuple[float, np.ndarray, np.ndarray]]
 def evaluate(table: TableLoad, theta: Any) -> LoadTerms:
     """J, dJ/dtheta, T_load and c of the table's Fourier fit at shaft angle theta (rad;
     numpy array or CasADi symbol)."""
-    check_instance("table", table, TableLoad)
-    if not bk.is_symbolic(theta):
-        theta = check_finite("theta (rad)", theta)
     m = table.harmonics
     coefs = [fourier_coefficients(v, m) for v in (table.inertia, table.torque, table.damping)]
     (j, dj), (t, _), (c, _) = _series(theta, coefs)

@@ -11,18 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import check_choice, check_finite, check_number
-
-__all__ = ["OMEGA_SAMPLES", "Energy", "energy", "increase", "peak", "reduction", "rms"]
+from .checks import check_choice, check_vector
 
 OMEGA_SAMPLES = ("left", "mean")
-
-
-def _samples(values: np.ndarray, name: str) -> np.ndarray:
-    arr = check_finite(name, values)
-    if arr.size == 0:
-        raise ValueError(f"{name} has no samples")
-    return arr
 
 
 @dataclass(frozen=True)
@@ -37,13 +28,13 @@ class Energy:
 
 def rms(torque: np.ndarray) -> float:
     """Root mean square of the motor torque samples in N m (Table 3)."""
-    t = _samples(torque, "torque (N m)")
+    t = check_vector("torque (N m)", torque)
     return float(np.sqrt(np.mean(t * t)))
 
 
 def peak(torque: np.ndarray) -> float:
     """Largest absolute motor torque in N m (Table 3, "Max.")."""
-    return float(np.max(np.abs(_samples(torque, "torque (N m)"))))
+    return float(np.max(np.abs(check_vector("torque (N m)", torque))))
 
 
 def energy(torque: np.ndarray, omega: np.ndarray, sample_time: float, resistance: float,
@@ -58,54 +49,28 @@ def energy(torque: np.ndarray, omega: np.ndarray, sample_time: float, resistance
     omega_{k+1})/2``, which makes the mechanical term the exact work of the
     zero-order-hold torque on the trapezoidal trajectory.
     """
-    t = _samples(torque, "torque (N m)")
-    w = _samples(omega, "omega (rad/s)")
-    check_number("sample_time (s)", sample_time)
-    check_number("resistance (ohm)", resistance, allow_zero=True)
-    check_number("torque_constant (N m/A)", torque_constant)
+    t, w = check_vector("torque (N m)", torque), check_vector("omega (rad/s)", omega)
     check_choice("omega_samples", omega_samples, OMEGA_SAMPLES)
-    if t.ndim != 1 or w.ndim != 1:
-        raise ValueError(f"torque and omega must be 1-D, got shapes {t.shape} and {w.shape}")
-    if omega_samples == "mean":
-        if w.size != t.size + 1:
-            raise ValueError("omega_samples='mean' needs N + 1 speed samples")
-        w = 0.5 * (w[:-1] + w[1:])
-    else:
-        w = w[: t.size]
+    w = 0.5 * (w[:-1] + w[1:]) if omega_samples == "mean" else w[: t.size]
     if w.size != t.size:
-        raise ValueError(f"need {t.size} speed samples, got {w.size}")
+        want = "N + 1" if omega_samples == "mean" else "N or N + 1"
+        raise ValueError(f"omega (rad/s) must have {want} samples for the N = {t.size} torque "
+                         f"samples (omega_samples = {omega_samples!r}), got {np.size(omega)}")
     k2 = torque_constant**2
-    if not (np.isfinite(k2) and k2 > 0):
-        raise ValueError(f"torque_constant (N m/A) = {torque_constant!r} has no finite, "
-                         f"non-zero square; expected a motor constant of order 0.1-10 N m/A")
     mech = float(sample_time * np.sum(t * w))
     elec = float(sample_time * resistance / k2 * np.sum(t * t))
-    if not (np.isfinite(mech) and np.isfinite(elec)):
-        raise ValueError(f"the Eq. 9 energy overflows (mechanical {mech!r} J, electrical "
-                         f"{elec!r} J): check the units of the arguments")
     return Energy(total=mech + elec, mechanical=mech, electrical=elec)
-
-
-def _finite_percent(value: float, before: float, after: float) -> float:
-    if not np.isfinite(value):
-        raise ValueError(f"the change from before = {before!r} to after = {after!r} is not "
-                         f"a finite percentage")
-    return float(value)
 
 
 def reduction(before: float, after: float) -> float:
     """Reduction in % from ``before`` to ``after``: ``100 (1 - after/before)``."""
-    check_number("before", before, positive=False)
-    check_number("after", after, positive=False)
     if before == 0:
         raise ValueError("a reduction relative to before = 0 is undefined")
-    return _finite_percent(100.0 * (1.0 - after / before), before, after)
+    return float(100.0 * (1.0 - after / before))
 
 
 def increase(before: float, after: float) -> float:
     """Increase in % from ``before`` to ``after``: ``100 (after/before - 1)``."""
-    check_number("before", before, positive=False)
-    check_number("after", after, positive=False)
     if before == 0:
         raise ValueError("an increase relative to before = 0 is undefined")
-    return _finite_percent(100.0 * (after / before - 1.0), before, after)
+    return float(100.0 * (after / before - 1.0))

@@ -10,13 +10,10 @@ import tomllib
 from dataclasses import dataclass, fields
 from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from .checks import check_instance, check_number
 from .loads import Coulomb, TableLoad
-
-__all__ = ["DATA", "ROOT", "SETUP_TOML", "Linkage", "Load", "Magnet", "Motor", "Setup",
-           "SpringHardware", "default_setup", "load_setup"]
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "data"
@@ -27,18 +24,21 @@ NON_NEGATIVE = frozenset({"crank_damping", "damping"})
 FRACTIONS = frozenset({"utilisation"})
 
 
-def _check_fields(obj: Any) -> None:
-    """Check every number of a parameter dataclass: finite, positive (non-negative for
-    :data:`NON_NEGATIVE`, at most 1 for :data:`FRACTIONS`)."""
-    for f in fields(obj):
-        section = "spring" if isinstance(obj, SpringHardware) else type(obj).__name__.lower()
-        check_number(f"{section}.{f.name}", getattr(obj, f.name),
-                     allow_zero=f.name in NON_NEGATIVE,
-                     at_most=1.0 if f.name in FRACTIONS else None)
+class _Section:
+    """A section of Table 1 that checks its numbers once, when it is built: finite,
+    positive (non-negative for :data:`NON_NEGATIVE`, at most 1 for :data:`FRACTIONS`),
+    named ``section.field``."""
+
+    def __post_init__(self) -> None:
+        section = "spring" if isinstance(self, SpringHardware) else type(self).__name__.lower()
+        for f in fields(cast(Any, self)):
+            check_number(f"{section}.{f.name}", getattr(self, f.name),
+                         allow_zero=f.name in NON_NEGATIVE,
+                         at_most=1.0 if f.name in FRACTIONS else None)
 
 
 @dataclass(frozen=True)
-class Motor:
+class Motor(_Section):
     """PMSM of Table 1: torques in N m, torque constant in N m/A, resistance in ohm,
     rotor inertia in kg m^2."""
 
@@ -48,14 +48,14 @@ class Motor:
     resistance: float
     inertia: float
 
-    def __post_init__(self) -> None:
-        _check_fields(self)
-
 
 @dataclass(frozen=True)
-class Linkage:
+class Linkage(_Section):
     """Four-bar crank-rocker of Table 1: lengths in m, crank inertia in kg m^2,
-    crank-side viscous friction in N m s/rad."""
+    crank-side viscous friction in N m s/rad. Refused when built (``ValueError`` naming
+    the lengths) unless it is a Grashof crank-rocker whose crank is the shortest link
+    (Sec. 2.3): ``s + l < p + q`` (strict; equality folds flat), so that the crank turns
+    fully while the rocker oscillates."""
 
     crank_length: float
     rocker_length: float
@@ -65,40 +65,43 @@ class Linkage:
     crank_damping: float
 
     def __post_init__(self) -> None:
-        _check_fields(self)
+        super().__post_init__()
+        a, b, c, d = self.crank_length, self.coupler_length, self.rocker_length, \
+            self.ground_length
+        names = f"crank {a} m, coupler {b} m, rocker {c} m, ground {d} m"
+        s, p, q, ll = sorted((a, b, c, d))
+        if ll >= s + p + q:
+            raise ValueError(f"linkage cannot assemble (longest link >= sum of others): {names}")
+        if s + ll >= p + q:
+            raise ValueError(f"not a Grashof linkage (s + l = {s + ll:g} m >= p + q = "
+                             f"{p + q:g} m), no link turns fully: {names}")
+        if a != s:
+            raise ValueError("Grashof, but the crank is not the shortest link, so this is not "
+                             f"a crank-rocker: {names}")
 
 
 @dataclass(frozen=True)
-class Load:
+class Load(_Section):
     """Oscillating load on the rocker: inertia in kg m^2, viscous friction in N m s/rad."""
 
     inertia: float
     damping: float
 
-    def __post_init__(self) -> None:
-        _check_fields(self)
-
 
 @dataclass(frozen=True)
-class SpringHardware:
+class SpringHardware(_Section):
     """The adaptive-spring prototype: rotor inertia in kg m^2 (Table 1)."""
 
     prototype_rotor_inertia: float
 
-    def __post_init__(self) -> None:
-        _check_fields(self)
-
 
 @dataclass(frozen=True)
-class Magnet:
+class Magnet(_Section):
     """Eq. 6 constants: density in kg/m^3, energy density in J/m^3, utilisation (-)."""
 
     density: float
     energy_density: float
     utilisation: float
-
-    def __post_init__(self) -> None:
-        _check_fields(self)
 
 
 @dataclass(frozen=True)
@@ -143,8 +146,6 @@ def _build(cls: type, table: dict, where: str):
         )
     values = {}
     for name in names:
-        if isinstance(table[name], bool) or not isinstance(table[name], int | float):
-            raise ValueError(f"{where}.{name} must be a number, got {table[name]!r}")
         values[name] = check_number(f"{where}.{name}", table[name],
                                     allow_zero=name in NON_NEGATIVE,
                                     at_most=1.0 if name in FRACTIONS else None)

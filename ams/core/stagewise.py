@@ -26,9 +26,11 @@ Compiled to C (:mod:`ams.core.jit`, libraries cached on disk), in two granularit
   (:func:`structure_key`; the horizon is not part of the key, so one library serves
   every N), mapped over the horizon by CasADi (MX);
 * ``"horizon"``: the whole mapped NLP functions (f, g, gradient, Jacobian, Lagrangian
-  Hessian) of one horizon, keyed by :func:`horizon_key` (about 1.5 s to compile;
-  their evaluations take about a quarter less time than the mapped ones at N = 2100,
-  most of what remains being the stages' own arithmetic).
+  Hessian) of one horizon, keyed by :func:`horizon_key` (longer to compile, faster to
+  evaluate).
+
+:func:`build` checks its arguments; the keys and :func:`compile_horizon_later` take
+arguments :func:`build` has accepted.
 """
 
 from __future__ import annotations
@@ -40,18 +42,15 @@ from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from . import jit
 from .checks import check_finite, check_instance, check_integer
-from .jit import JIT_DIR, compile_function
-
-__all__ = [
-    "HORIZON_LIBRARY", "JIT_DIR", "StagewiseNlp", "build", "compile_function",
-    "compile_horizon_later", "horizon_key", "structure_key",
-]
+from .jit import JIT_DIR as JIT_DIR
+from .jit import compile_function
 
 #: Name of the per-horizon library (its file name adds a hash of :func:`horizon_key`).
 HORIZON_LIBRARY = "ams_horizon"
@@ -86,30 +85,12 @@ def structure_key(stage: ca.Function, n_par: int) -> str:
     CasADi version and the source of this module): compiled libraries are looked up
     by it without generating their C source first (which takes most of a build). The
     horizon is not part of it: one library serves every N."""
-    check_instance("stage", stage, ca.Function)
-    n_par = check_integer("n_par", n_par, 0, 10**6)
     h = hashlib.sha256()
-    for part in (stage.serialize(), ca.__version__, inspect.getsource(sys.modules[__name__]),
+    for part in (stage.serialize(), ca.__version__,  # type: ignore[attr-defined]
+                 inspect.getsource(sys.modules[__name__]),
                  inspect.getsource(jit), f"{n_par}"):
         h.update(part.encode())
     return h.hexdigest()
-
-
-def _check_inputs(stage: ca.Function, index: np.ndarray, n_w: int, data: np.ndarray,
-                  n_par: int) -> tuple[np.ndarray, int, int]:
-    """The checked ``(index, n_w, n_par)`` of :func:`build` (its docstring)."""
-    check_instance("stage", stage, ca.Function)
-    n_w, n_par = check_integer("n_w", n_w, 1, 10**8), check_integer("n_par", n_par, 0, 10**6)
-    if n_par != stage.size1_in(2):
-        raise ValueError(f"n_par = {n_par} must be the stage's parameter count {stage.size1_in(2)}")
-    raw = check_finite("index", index)
-    index = raw.astype(int)
-    if index.ndim != 2 or index.size == 0 or np.any(index != raw) or index.min() < 0 \
-            or index.max() >= n_w or index.shape[1] != stage.size1_in(0):
-        raise ValueError(f"index must be an (N, {stage.size1_in(0)}) array of integers in "
-                         f"[0, n_w = {n_w}), got {index.shape} entries {raw.ravel()[:4]}...")
-    check_finite("data", data)
-    return index, n_w, n_par
 
 
 def horizon_key(stage: ca.Function, index: np.ndarray, n_w: int, data: np.ndarray, n_par: int,
@@ -117,7 +98,6 @@ def horizon_key(stage: ca.Function, index: np.ndarray, n_w: int, data: np.ndarra
     """A hash of everything that determines the NLP functions of one horizon (the
     stage structure, the index and data arrays, n_w and the global objective's
     expression graph): the content key of the per-horizon library."""
-    index, n_w, n_par = _check_inputs(stage, index, n_w, data, n_par)
     h = hashlib.sha256(structure_key(stage, n_par).encode())
     index, data = np.ascontiguousarray(index, dtype=np.int64), np.ascontiguousarray(
         data, dtype=float)
@@ -161,12 +141,13 @@ def _assemble(stage: ca.Function, index: np.ndarray, n_w: int, data: np.ndarray,
     jac = ca.jacobian(g_k, v)
     hess = ca.hessian(sigma * l_k + ca.dot(lam, g_k), v)[0]
     gsp, jsp, hsp = grad.sparsity(), jac.sparsity(), hess.sparsity()
-    cse = {"cse": True}  # common subexpressions once: about 10 % fewer operations
+    nz: Any = ca.vertcat  # of the nonzeros (SXElem) of one matrix
+    cse = {"cse": True}  # common subexpressions evaluated once
     f_stage = ca.Function("ams_stage", [v, d, par], [l_k, g_k], cse)
-    f_grad = ca.Function("ams_stage_grad", [v, d, par], [ca.vertcat(*grad.nonzeros())], cse)
-    f_jac = ca.Function("ams_stage_jac", [v, d, par], [ca.vertcat(*jac.nonzeros())], cse)
+    f_grad = ca.Function("ams_stage_grad", [v, d, par], [nz(*grad.nonzeros())], cse)
+    f_jac = ca.Function("ams_stage_jac", [v, d, par], [nz(*jac.nonzeros())], cse)
     f_hess = ca.Function("ams_stage_hess", [v, d, par, sigma, lam],
-                         [ca.vertcat(*hess.nonzeros())], cse)
+                         [nz(*hess.nonzeros())], cse)
     if compile_stage:
         key = structure_key(stage, n_par)
         f_stage = compile_function(f_stage, reverse=True, key=key)
@@ -202,24 +183,24 @@ def _assemble(stage: ca.Function, index: np.ndarray, n_w: int, data: np.ndarray,
     hess_nz = ca.vec(f_hess.map(n_stage)(local, dmat, pars, ca.repmat(lam_f, 1, n_stage),
                                          ca.reshape(lam_g, n_gs, n_stage)))
     hess_total = ca.MX(hess_sp, ca.mtimes(hess_sum, hess_nz))
-    f = ca.sum2(l_all) if has_cost else ca.MX(0)
-    grad = ca.MX.zeros(n_w, 1)
+    f: Any = ca.sum2(l_all) if has_cost else ca.MX(0)
+    grad_w: Any = ca.MX.zeros(n_w, 1)
     if gr.size:
         grad_nz = ca.vec(f_grad.map(n_stage)(local, dmat, pars))
-        grad = ca.densify(ca.MX(grad_sp, ca.mtimes(grad_sum, grad_nz)))
+        grad_w = ca.densify(ca.MX(grad_sp, ca.mtimes(grad_sum, grad_nz)))
     if objective is not None:
         f_obj = objective(w, p_mx)
         f = f + f_obj
-        grad = grad + ca.gradient(f_obj, w)
+        grad_w = grad_w + ca.gradient(f_obj, w)
         hess_total = hess_total + lam_f * ca.triu(ca.hessian(f_obj, w)[0])
     jac_total = ca.MX(jac_sp, ca.mtimes(jac_sum, jac_nz))
     return (ca.Function(_NAMES[0], [w, p_mx], [f], ["x", "p"], ["f"]),
             ca.Function(_NAMES[1], [w, p_mx], [g], ["x", "p"], ["g"]),
-            ca.Function(_NAMES[2], [w, p_mx], [f, ca.densify(grad)], ["x", "p"],
+            ca.Function(_NAMES[2], [w, p_mx], [f, ca.densify(grad_w)], ["x", "p"],
                         ["f", "grad_f_x"]),
             # g is not computed here (zeros): CasADi's IPOPT interface asks this function
             # for the Jacobian only and takes g from the g function (the solves are the
-            # same to every digit); computing it again cost 15 % of the evaluations
+            # same to every digit), so computing it again would only cost time
             ca.Function(_NAMES[3], [w, p_mx], [ca.MX.zeros(g.sparsity()), jac_total],
                         ["x", "p"], ["g", "jac_g_x"]),
             ca.Function(_NAMES[4], [w, p_mx, lam_f, lam_g], [hess_total],
@@ -248,9 +229,19 @@ def build(stage: ca.Function, index: np.ndarray, n_w: int, data: np.ndarray,
     """
     if compile not in (False, True, "stage", "horizon"):
         raise ValueError(f"compile must be False, True, 'stage' or 'horizon', got {compile!r}")
-    index, n_w, n_par = _check_inputs(stage, index, n_w, data, n_par)
+    check_instance("stage", stage, ca.Function)
+    n_w, n_par = check_integer("n_w", n_w, 1, 10**8), check_integer("n_par", n_par, 0, 10**6)
+    if n_par != stage.size1_in(2):
+        raise ValueError(f"n_par = {n_par} must be the stage's parameter count {stage.size1_in(2)}")
+    raw = check_finite("index", index)
+    index = raw.astype(int)
+    if index.ndim != 2 or index.size == 0 or np.any(index != raw) or index.min() < 0 \
+            or index.max() >= n_w or index.shape[1] != stage.size1_in(0):
+        raise ValueError(f"index must be an (N, {stage.size1_in(0)}) array of integers in "
+                         f"[0, n_w = {n_w}), got {index.shape} entries {raw.ravel()[:4]}...")
+    check_finite("data", data)
     library = ""
-    fns = None
+    fns: Any = None
     if compile in (True, "horizon"):
         key = horizon_key(stage, index, n_w, data, n_par, objective)
         library = str(jit.library_path(HORIZON_LIBRARY, key))
@@ -280,7 +271,8 @@ def compile_horizon_later(stage: ca.Function, index: np.ndarray, n_w: int, data:
     solves in this one). The future's result is the horizon's :class:`StagewiseNlp`,
     or None if another process has claimed that build (:func:`ams.core.jit.claim`; its
     library appears on disk when done) or there is no C compiler."""
-    index, n_w, n_par = _check_inputs(stage, index, n_w, data, n_par)
+    index = np.asarray(index, dtype=int)
+
     def job() -> StagewiseNlp | None:
         key = horizon_key(stage, index, n_w, data, n_par, objective)
         lib = jit.library_path(HORIZON_LIBRARY, key)
@@ -288,8 +280,8 @@ def compile_horizon_later(stage: ca.Function, index: np.ndarray, n_w: int, data:
             if not jit.claim(lib):
                 return None
             try:
-                jit.compile_library(_assemble(stage, np.asarray(index, dtype=int), n_w, data,
-                                              n_par, False, objective), HORIZON_LIBRARY, key)
+                jit.compile_library(_assemble(stage, index, n_w, data, n_par, False, objective),
+                                    HORIZON_LIBRARY, key)
             finally:
                 lib.with_suffix(".claim").unlink(missing_ok=True)
         nlp = build(stage, index, n_w, data, n_par, True, objective)

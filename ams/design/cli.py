@@ -20,8 +20,6 @@ from .machine import MachineFileError, load_machine
 from .report import write_report
 from .run import failures, run_design
 
-__all__ = ["add_parser", "run_command"]
-
 
 def add_parser(sub: Any) -> argparse.ArgumentParser:
     """Add the ``design`` subcommand to ``sub`` (what ``add_subparsers`` returned);

@@ -3,7 +3,8 @@ their kinematics: a slider-crank press with a forming-force pulse, a cam-driven
 pick-and-place arm (cycloidal cam law), and the paper's four-bar (to check the table
 load against the four-bar model). Each returns the columns of a
 :class:`~ams.core.loads.TableLoad` on the grid ``2 pi k / n`` (rad, kg m^2, N m,
-N m s/rad); ``examples/make_tables.py`` writes them.
+N m s/rad); ``examples/make_tables.py`` writes them, and the machine file's reader
+checks what they wrote (:func:`ams.design.machine.read_table`).
 
 Slider-crank (crank radius R, rod length L, ram mass m, vertical stroke, ram up at
 theta = 0): ram height ``x = R cos theta + sqrt(L^2 - R^2 sin^2 theta)``, ``J = m
@@ -24,11 +25,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..core import loads as mech
-from ..core.checks import check_instance, check_integer, check_number
 from ..core.params import Setup
 from ..drivetrain import linkage as lk
-
-__all__ = ["G", "cam_table", "fourbar_table", "slider_crank_table", "write_table"]
 
 #: Standard gravity in m/s^2.
 G = 9.80665
@@ -39,13 +37,6 @@ def slider_crank_table(n: int = 360, crank: float = 0.05, rod: float = 0.2, mass
                        ) -> dict[str, np.ndarray]:
     """Press table: crank and rod in m, ram mass in kg, peak forming force in N over the
     last ``press_angle`` rad before bottom dead centre (theta = pi)."""
-    n = check_integer("n (samples)", n, low=16, high=10**6)
-    for name, value in (("crank (m)", crank), ("rod (m)", rod), ("mass (kg)", mass)):
-        check_number(name, value)
-    check_number("force (N)", force, allow_zero=True)
-    check_number("press_angle (rad)", press_angle, at_most=np.pi)
-    if rod <= crank:
-        raise ValueError(f"rod = {rod!r} m must be longer than crank = {crank!r} m")
     th = mech.grid(n)
     root = np.sqrt(rod**2 - (crank * np.sin(th)) ** 2)
     dx = -crank * np.sin(th) - crank**2 * np.sin(th) * np.cos(th) / root
@@ -65,11 +56,6 @@ def cam_table(n: int = 360, arm_inertia: float = 0.05, stroke: float = 1.2,
               ) -> dict[str, np.ndarray]:
     """Pick-and-place table: arm and cam inertia in kg m^2, stroke in rad, return-spring
     stiffness in N m/rad, arm bearing viscous friction in N m s/rad."""
-    n = check_integer("n (samples)", n, low=16, high=10**6)
-    for name, value in (("arm_inertia (kg m^2)", arm_inertia), ("stroke (rad)", stroke),
-                        ("stiffness (N m/rad)", stiffness), ("bearing (N m s/rad)", bearing),
-                        ("cam_inertia (kg m^2)", cam_inertia)):
-        check_number(name, value, allow_zero=True)
     th = mech.grid(n)
     beta = 2 * np.pi / 3
     psi, dpsi = np.zeros(n), np.zeros(n)
@@ -87,8 +73,6 @@ def cam_table(n: int = 360, arm_inertia: float = 0.05, stroke: float = 1.2,
 def fourbar_table(setup: Setup, n: int = 256, branch: int = 1) -> dict[str, np.ndarray]:
     """The paper's four-bar as a table over the linkage angle: ``J = J_l r^2``, ``c =
     c_l r^2``, no process torque."""
-    check_instance("setup", setup, Setup)
-    n = check_integer("n (samples)", n, low=16, high=10**6)
     th = mech.grid(n)
     r = lk.transmission_ratio(th, setup.linkage, branch)
     return {"angle": th, "inertia": setup.load.inertia * r * r, "torque": np.zeros(n),

@@ -19,18 +19,14 @@ import math
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from ..core import loads as mech
-from ..core.checks import check_instance
 from ..core.params import Linkage, Load, Motor, Setup, default_setup
-from ..drivetrain import linkage as lk
 from ..ocp import OcpConfig, SpeedBounds
-from ..springs.kinds import KINDS_TUPLE, SpringKind
-
-__all__ = ["Machine", "MachineFileError", "SCHEMA", "configs", "load_machine",
-           "read_table"]
+from ..springs.kinds import SpringKind
 
 NUM, INT, STR, BOOL, NUMS = "number", "integer", "string", "true or false", "list of numbers"
 # key: (type, unit, rule, slip) -- rule: "+" > 0, "0+" >= 0, "frac" in [0, 1), "sign" +-1,
@@ -127,7 +123,7 @@ def _fail(path: Path, section: str, key: str, value: object, expected: str) -> N
     raise MachineFileError(f"{path.name}: [{section}] {key} = {value!r}: expected {expected}")
 
 
-def _check_value(path: Path, section: str, key: str, value: object) -> object:
+def _check_value(path: Path, section: str, key: str, value: Any) -> Any:
     kind, unit, rule, slip = SCHEMA[section][key]
     where = (path, section, key, value)
     if kind == STR:
@@ -168,7 +164,7 @@ def _section(path: Path, raw: dict, section: str, keys: tuple[str, ...]) -> dict
         k = unknown[0]
         raise MachineFileError(f"{path.name}: [{section}] {k} = {table[k]!r}: unknown key; "
                                f"the keys of [{section}] are {', '.join(keys)}")
-    out = {}
+    out: dict[str, Any] = {}
     for key in keys:
         if key not in table:
             if (section, key) in OPTIONAL:
@@ -265,8 +261,11 @@ def load_machine(path: str | Path) -> Machine:
     base = default_setup()
     linkage = base.linkage
     if kind == "fourbar":
-        linkage = Linkage(mec["crank_length"], mec["rocker_length"], mec["ground_length"],
-                          mec["coupler_length"], drive["inertia"], drive["viscous"])
+        try:
+            linkage = Linkage(mec["crank_length"], mec["rocker_length"], mec["ground_length"],
+                              mec["coupler_length"], drive["inertia"], drive["viscous"])
+        except ValueError as exc:  # a Linkage is a crank-rocker (checked when built)
+            raise MachineFileError(f"{path.name}: [mechanism] link lengths (m): {exc}") from None
         load = Load(mec["load_inertia"], mec["load_damping"])
         table = None
     else:
@@ -278,11 +277,6 @@ def load_machine(path: str | Path) -> Machine:
     coulomb = mech.Coulomb(drive["coulomb"], drive["coulomb_speed"]) if drive["coulomb"] else None
     setup = Setup(motor=motor, linkage=linkage, load=load, spring=base.spring, magnet=base.magnet,
                   table=table, coulomb=coulomb)
-    if kind == "fourbar":
-        try:
-            lk.check_crank_rocker(linkage)
-        except ValueError as exc:
-            raise MachineFileError(f"{path.name}: [mechanism] link lengths (m): {exc}") from None
     return Machine(
         name=meta["name"], description=meta["description"], path=str(path), kind=kind,
         setup=setup, rpm=tuple(env["rpm"]), theta_init=tuple(env["theta_init"]),
@@ -297,8 +291,6 @@ def configs(machine: Machine, spring: SpringKind) -> list[OcpConfig]:
     """The OCPs of the envelope's points (rpm-major) with ``spring``: N = round((revolutions
     + 1/2) (60 / rpm) / sample_time) intervals (the revolutions at the mean speed plus the
     ramps, as Sec. 3.3's N = 2100 at 600 RPM and Ts = 0.5 ms)."""
-    check_instance("machine", machine, Machine)
-    check_instance("spring", spring, KINDS_TUPLE)
     out = []
     for rpm in machine.rpm:
         n = int(round((machine.revolutions + 0.5) * 60.0 / rpm / machine.sample_time))

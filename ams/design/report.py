@@ -23,10 +23,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..core.checks import check_instance  # noqa: E402
 from .machine import Machine  # noqa: E402
 from .run import CASES, DesignRun, failures  # noqa: E402
-
-__all__ = ["FIGURES", "figures", "point_rows", "summary", "write_report"]
 
 #: Figure names and captions of the report.
 FIGURES = {
@@ -160,6 +159,8 @@ SHOWN = ["point", "rpm", "theta_init_rad", "none_rms_Nm", "sine_rms_Nm", "adapti
 def write_report(machine: Machine, result: DesignRun, out: Path) -> dict[str, Path]:
     """Write ``report.html``, ``report.md`` (with ``fig_*.png``), ``points.csv`` and
     ``design.json`` into ``out``; returns their paths by name."""
+    for name, value, kind in (("machine", machine, Machine), ("result", result, DesignRun)):
+        check_instance(name, value, kind)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rows = point_rows(result)
@@ -206,7 +207,8 @@ def write_report(machine: Machine, result: DesignRun, out: Path) -> dict[str, Pa
 
 
 def _html(lines: list[str]) -> str:
-    out, table = [], []
+    out: list[str] = []
+    table: list[str] = []
     for line in lines:
         if line.startswith("|"):
             if not line.startswith("|---"):

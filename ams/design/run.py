@@ -23,6 +23,7 @@ import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 
@@ -31,14 +32,13 @@ from ..adaptive import envelope, sweep
 from ..adaptive.points import fingerprint
 from ..core import angles
 from ..core import loads as mech
+from ..core.checks import check_instance, check_integer
 from ..ocp import OcpResult
 from ..repro import cache
 from ..rig.preset import breakeven_time
-from ..springs import models as springs
+from ..springs.adaptive import adaptive_phases
 from ..springs.kinds import NoSpring, SineSpring
 from .machine import Machine, configs
-
-__all__ = ["CASES", "REPAIR", "DesignRun", "failures", "run_design"]
 
 #: The three cases of a design run.
 CASES = ("none", "sine", "adaptive")
@@ -162,7 +162,7 @@ def _from_sine(machine: Machine, kind, adaptive: list, sine: list, root: Path) -
         if s is None or (a is not None and a.rms <= (1 + REPAIR) * s.rms):
             continue
         c = min(float(s.amplitude), 2 * kind.unit_amplitude)
-        design = np.array(springs.adaptive_phases(c, float(s.phase), kind.unit_amplitude,
+        design = np.array(adaptive_phases(c, float(s.phase), kind.unit_amplitude,
                                                   kind.order))
         start = dataclasses.replace(s, design=design)
 
@@ -188,14 +188,17 @@ def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "de
     one FE-designed unit of that amplitude (N m), for example scaled by Eq. 12 from the
     component design (:func:`ams.results.component_design.fe_unit`); without it both are
     NaN. Returns the :class:`DesignRun` and the kept OCP results per case."""
+    check_instance("machine", machine, Machine)
+    check_integer("jobs", jobs, low=1, high=1024)
     order = machine.order
     run = {}
-    for case, kind in (("none", NoSpring(order)), ("sine", SineSpring(order))):
+    for case, fixed in (("none", NoSpring(order)), ("sine", SineSpring(order))):
         if case == "sine" and not machine.sine:
             continue
-        run[case] = sweep.run(configs(machine, kind), machine.setup, jobs=jobs, root=root,
+        run[case] = sweep.run(configs(machine, fixed), machine.setup, jobs=jobs, root=root,
                               progress=progress)
-    amp, sized = machine.unit_amplitude, machine.unit_amplitude is None
+    amp: float | None = machine.unit_amplitude
+    sized = amp is None
     sizing = None
     if machine.adaptive:
         if sized:
@@ -209,14 +212,16 @@ def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "de
                 amp = float(sizing.amplitudes[np.argmax(sizing.amplitudes >= knee - 1e-9)])
             else:
                 amp = float(sizing.amplitudes[int(np.nanargmin(sizing.mean_rms))])
-        run["adaptive"] = sweep.run(configs(machine, envelope.adaptive_spring(amp, order)),
-                                    machine.setup, jobs=jobs, root=root, progress=progress)
+        assert amp is not None  # given in the machine file, or sized just above
+        adaptive = envelope.adaptive_spring(amp, order)
+        run["adaptive"] = sweep.run(configs(machine, adaptive), machine.setup, jobs=jobs,
+                                    root=root, progress=progress)
     n_pts = len(machine.rpm) * len(machine.theta_init)
-    res = {c: list(run[c].results) if c in run else [None] * n_pts for c in CASES}
+    res: dict[str, list[OcpResult | None]] = {
+        c: list(run[c].results) if c in run else [None] * n_pts for c in CASES}
     if machine.adaptive and machine.sine:
-        res["adaptive"] = _from_sine(machine, envelope.adaptive_spring(amp, order),
-                                     res["adaptive"], res["sine"], root)
-    out = {}
+        res["adaptive"] = _from_sine(machine, adaptive, res["adaptive"], res["sine"], root)
+    out: dict[str, Any] = {}
     for c in CASES:
         t = run.get(c)
         out[f"{c}_success"] = np.array([r is not None for r in res[c]])
@@ -224,16 +229,16 @@ def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "de
             out[f"{c}_{f}"] = _column(res[c], f)
         out[f"{c}_message"] = ([str(m) for m in t.table.message] if t is not None
                                else ["not asked for"] * n_pts)
-    amp = float(amp) if amp is not None else float("nan")
-    kind = envelope.adaptive_spring(amp, order) if machine.adaptive else None
-    preset = 4 * amp / order if machine.adaptive else float("nan")
+    unit = float(amp) if amp is not None else float("nan")
+    kind = envelope.adaptive_spring(unit, order) if machine.adaptive else None
+    preset = 4 * unit / order if machine.adaptive else float("nan")
     saving = (out["none_energy"] - out["adaptive_energy"]) / machine.revolutions
     cycle = 60.0 / np.array([c.rpm for c in configs(machine, NoSpring(order))])
     breakeven = np.array([breakeven_time(preset, s, t) if s > 0 else np.inf
                           for s, t in zip(saving, cycle, strict=True)])
     design = [np.asarray(r.design) if r is not None else np.full(2, np.nan)
               for r in res["adaptive"]]
-    fe_len, fe_j = (fe_unit(amp) if machine.adaptive and fe_unit is not None
+    fe_len, fe_j = (fe_unit(unit) if machine.adaptive and fe_unit is not None
                     else (float("nan"), float("nan")))
     angle, j_load, t_load = _load_curves(machine)
     ok_all = out["none_success"] & out["adaptive_success"]
@@ -256,12 +261,12 @@ def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "de
         phi2=np.array([_wrapped(d[1], order) for d in design]),
         resultant=_column(res["adaptive"], "amplitude"),
         resultant_phase=_column(res["adaptive"], "phase"),
-        saving_per_rev=saving, breakeven=breakeven, unit_amplitude=amp, sized=bool(sized),
+        saving_per_rev=saving, breakeven=breakeven, unit_amplitude=unit, sized=bool(sized),
         sizing_amplitudes=sizing.amplitudes if sizing else empty,
         sizing_mean_rms=sizing.mean_rms if sizing else empty,
         sizing_worst_rms=sizing.worst_rms if sizing else empty,
         sizing_worst_ratio=sizing.worst_ratio if sizing else empty,
-        rotor_inertia=float(kind.rotor_inertia) if kind else float("nan"),
+        rotor_inertia=float(cast(float, kind.rotor_inertia)) if kind else float("nan"),
         preset_energy=float(preset), fe_length=fe_len,
         fe_rotor_inertia=2 * fe_j, angle=angle, load_inertia=np.asarray(j_load, float),
         load_torque=np.asarray(t_load, float), show=show,

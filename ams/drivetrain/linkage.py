@@ -26,13 +26,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..core import backend as bk
-from ..core.checks import ArgumentTypeError, check_finite
-from ..core.params import Linkage
+import numpy as np
 
-__all__ = ["Kinematics", "check_crank_rocker", "joint_positions", "kinematics",
-           "rocker_angle", "transmission_angle", "transmission_ratio",
-           "transmission_ratio_slope"]
+from ..core import backend as bk
+from ..core.checks import check_choice, check_finite, check_instance
+from ..core.params import Linkage
 
 
 @dataclass(frozen=True)
@@ -49,46 +47,9 @@ class Kinematics:
     ratio_slope: Any
 
 
-def check_crank_rocker(linkage: Linkage) -> None:
-    """Raise ``ValueError`` (naming the lengths) unless the linkage is a Grashof
-    crank-rocker whose crank is the shortest link (Sec. 2.3).
-
-    Grashof: ``s + l < p + q`` (strict; equality is a change-point linkage that
-    folds flat). The crank must be the shortest link so that it turns fully while
-    the rocker oscillates. Lengths in m.
-    """
-    if not isinstance(linkage, Linkage):
-        raise ArgumentTypeError(f"linkage must be a params.Linkage, got {linkage!r}")
-    a, b, c, d = (linkage.crank_length, linkage.coupler_length,
-                  linkage.rocker_length, linkage.ground_length)
-    names = (f"crank {a} m, coupler {b} m, rocker {c} m, ground {d} m")
-    check_finite(f"link lengths ({names})", (a, b, c, d))
-    lengths = sorted((a, b, c, d))
-    if min(lengths) <= 0:
-        raise ValueError(f"link lengths must be positive: {names}")
-    s, p, q, ll = lengths
-    if ll >= s + p + q:
-        raise ValueError(f"linkage cannot assemble (longest link >= sum of others): {names}")
-    if s + ll >= p + q:
-        raise ValueError(
-            f"not a Grashof linkage (s + l = {s + ll:g} m >= p + q = {p + q:g} m), "
-            f"no link turns fully: {names}"
-        )
-    if a != s:
-        raise ValueError(
-            f"Grashof, but the crank is not the shortest link, so this is not a "
-            f"crank-rocker: {names}"
-        )
-
-
-def _check_branch(branch: int) -> int:
-    if isinstance(branch, bool) or branch not in (1, -1):
-        raise ValueError(f"branch must be +1 or -1, got {branch!r}")
-    return branch
-
-
-def _as_angle(theta: Any) -> Any:
-    return theta if bk.is_symbolic(theta) else check_finite("theta (rad)", theta)
+def _floats(theta: Any) -> Any:
+    """A numeric angle as a float array (a CasADi symbol as it is)."""
+    return theta if bk.is_symbolic(theta) else np.asarray(theta, dtype=float)
 
 
 def _acos(x: Any) -> Any:
@@ -100,12 +61,10 @@ def rocker_angle(theta: Any, linkage: Linkage, branch: int = 1) -> Any:
 
     With ``D = O4 - A = (d - a cos theta, -a sin theta)``, ``|D + c e^{i psi}| = b``
     gives ``Dx cos psi + Dy sin psi = K = (b^2 - c^2 - |D|^2) / (2c)`` so
-    ``psi = atan2(Dy, Dx) + branch * acos(K / |D|)``. Raises ``ValueError`` (see
-    :func:`check_crank_rocker`) for lengths that do not form a crank-rocker.
+    ``psi = atan2(Dy, Dx) + branch * acos(K / |D|)`` (a :class:`~ams.core.params.Linkage`
+    is a crank-rocker, checked when it is built).
     """
-    _check_branch(branch)
-    check_crank_rocker(linkage)
-    theta = _as_angle(theta)
+    theta = _floats(theta)
     a, b, c, d = (linkage.crank_length, linkage.coupler_length,
                   linkage.rocker_length, linkage.ground_length)
     dx = d - a * bk.cos(theta)
@@ -127,9 +86,21 @@ def kinematics(theta: Any, linkage: Linkage, branch: int = 1) -> Kinematics:
       / (c sin(psi - theta3))``.
 
     r is the transmission ratio (rocker speed / crank speed) of the reduced model.
+    The one function of the module a user calls (the face :mod:`ams.drivetrain`): it
+    checks its arguments; the others take checked ones.
     """
-    psi = rocker_angle(theta, linkage, branch)  # checks the arguments
-    theta = _as_angle(theta)
+    check_instance("linkage", linkage, Linkage)
+    check_choice("branch", branch, (1, -1))
+    if not bk.is_symbolic(theta):
+        check_finite("theta (rad)", theta)
+    return loop_closure(theta, linkage, branch)
+
+
+def loop_closure(theta: Any, linkage: Linkage, branch: int = 1) -> Kinematics:
+    """:func:`kinematics` (theta in rad, Sec. 3.1) without the argument checks, for the
+    package's models (their arguments are checked where they enter)."""
+    psi = rocker_angle(theta, linkage, branch)
+    theta = _floats(theta)
     a, b, c = linkage.crank_length, linkage.coupler_length, linkage.rocker_length
     d = linkage.ground_length
     bx = d + c * bk.cos(psi) - a * bk.cos(theta)
@@ -144,26 +115,26 @@ def kinematics(theta: Any, linkage: Linkage, branch: int = 1) -> Kinematics:
 
 def transmission_ratio(theta: Any, linkage: Linkage, branch: int = 1) -> Any:
     """Transmission ratio ``r = dpsi/dtheta`` (-) at crank angle theta (rad), Sec. 3.1."""
-    return kinematics(theta, linkage, branch).ratio
+    return loop_closure(theta, linkage, branch).ratio
 
 
 def transmission_ratio_slope(theta: Any, linkage: Linkage, branch: int = 1) -> Any:
     """Derivative of the transmission ratio ``dr/dtheta`` (1/rad) at theta (rad), Sec. 3.1."""
-    return kinematics(theta, linkage, branch).ratio_slope
+    return loop_closure(theta, linkage, branch).ratio_slope
 
 
 def transmission_angle(theta: Any, linkage: Linkage, branch: int = 1) -> Any:
     """Transmission angle ``mu = psi - theta3`` (rad): the angle between coupler and
     rocker; the linkage locks (r undefined) where ``sin mu = 0`` (Sec. 2.3)."""
-    k = kinematics(theta, linkage, branch)
+    k = loop_closure(theta, linkage, branch)
     return k.psi - k.theta3
 
 
 def joint_positions(theta: Any, linkage: Linkage, branch: int = 1) -> dict[str, Any]:
     """Joint coordinates in m for drawing: O2 (crank pivot), A (crank pin),
     B (rocker pin), O4 (rocker pivot), each an ``(x, y)`` pair (Figure 4)."""
-    psi = rocker_angle(theta, linkage, branch)  # checks the arguments
-    theta = _as_angle(theta)
+    psi = rocker_angle(theta, linkage, branch)
+    theta = _floats(theta)
     a, c, d = linkage.crank_length, linkage.rocker_length, linkage.ground_length
     return {
         "O2": (0 * theta, 0 * theta),

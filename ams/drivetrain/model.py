@@ -33,7 +33,7 @@ and reflected viscous friction ``c`` at ``theta_linkage`` (the table's shaft ang
 ``setup.coulomb`` adds ``-T_c tanh(omega / omega_s)`` to either form's reduced ODE.
 
 The spring torque is the torque the spring exerts on its shaft (``-dU/dtheta``,
-see :mod:`ams.springs.models`), so it enters with a plus sign. The spring design vector
+see :mod:`ams.springs.sine`), so it enters with a plus sign. The spring design vector
 ``p`` is the spring's design vector; its meaning depends on the spring kind
 (:mod:`ams.springs.kinds`).
 SI units throughout, angles in rad.
@@ -50,18 +50,10 @@ import numpy as np
 
 from ..core import backend as bk
 from ..core import loads as mech
-from ..core.checks import ArgumentTypeError, check_finite, check_instance, check_number
+from ..core.checks import check_number
 from ..core.params import Setup, setup_or_default
 from ..springs.kinds import KINDS_TUPLE, SineSpring, SpringKind
 from . import linkage as lk
-
-__all__ = [
-    "ALG_NAMES", "ALG_UNITS", "INPUT_NAMES", "INPUT_UNITS", "OUTPUT_NAMES",
-    "OUTPUT_UNITS", "STATE_NAMES", "STATE_UNITS", "DrivetrainConfig", "ModelFunctions",
-    "algebraic_states", "consistent_dae_state", "crank_axle_inertia", "dae_expressions",
-    "dissipated_power", "kinetic_energy", "linkage_angle", "load_inertia", "model_functions",
-    "reduced_rhs", "reduced_terms", "simulate_dae", "simulate_reduced",
-]
 
 STATE_NAMES = ("theta_motor", "omega_motor", "omega_rocker", "theta_linkage",
                "theta_rocker", "theta_spring")
@@ -100,8 +92,6 @@ class DrivetrainConfig:
 # ------------------------------------------------------------------------- spring
 def crank_axle_inertia(p: Any, spring: SpringKind, setup: Setup | None = None) -> Any:
     """``J_c`` in kg m^2: motor + crank + spring rotor, all on the crank axle (Table 1)."""
-    check_instance("spring", spring, KINDS_TUPLE)
-    _numbers("p", p, spring.n_design)
     s = setup_or_default(setup)
     return s.motor.inertia + s.linkage.crank_inertia + spring.inertia(p, s)
 
@@ -111,10 +101,7 @@ def linkage_angle(theta_motor: Any, config: DrivetrainConfig, theta_init: Any = 
     """``theta_linkage = theta_init + direction * theta_motor`` in rad, Eq. 8e and
     Table 2 (``theta_init`` defaults to ``config.theta_init``; pass a symbol to make it
     a parameter)."""
-    check_instance("config", config, DrivetrainConfig)
-    theta_motor = _numbers("theta_motor (rad)", theta_motor)
-    if theta_init is not None and not bk.is_symbolic(theta_init):
-        check_number("theta_init (rad)", theta_init, positive=False)
+    theta_motor = _floats(theta_motor)
     t0 = config.theta_init if theta_init is None else theta_init
     return t0 + config.direction * theta_motor
 
@@ -124,13 +111,7 @@ def reduced_terms(theta: Any, omega: Any, p: Any, config: DrivetrainConfig,
     """Mass ``M(theta)`` (kg m^2) and the torque ``Q`` (N m) of everything but the
     motor in the reduced model, ``M domega = T_motor + Q`` (Eq. 5 reduced), at motor
     angle theta (rad) and speed omega (rad/s)."""
-    check_instance("config", config, DrivetrainConfig)
-    theta, omega = _numbers("theta (rad)", theta), _numbers("omega (rad/s)", omega)
-    if not bk.is_symbolic(theta, omega) and (0 in np.shape(theta) + np.shape(omega) or len(
-            {np.shape(theta), np.shape(omega)} - {()}) > 1):
-        raise ValueError(f"theta and omega must be numbers or arrays of one shape, got shapes "
-                         f"{np.shape(theta)}, {np.shape(omega)}")
-    p = _numbers("p", p, config.spring.n_design)
+    theta, omega, p = _floats(theta), _floats(omega), _floats(p)
     s = setup_or_default(setup)
     if s.table is not None:
         load = mech.evaluate(s.table, linkage_angle(theta, config, theta_init))
@@ -138,7 +119,8 @@ def reduced_terms(theta: Any, omega: Any, p: Any, config: DrivetrainConfig,
         q = (config.spring.torque(theta, p) + load.torque - s.linkage.crank_damping * omega
              - load.damping * omega - config.direction * 0.5 * load.slope * omega * omega)
     else:
-        kin = lk.kinematics(linkage_angle(theta, config, theta_init), s.linkage, config.branch)
+        kin = lk.loop_closure(linkage_angle(theta, config, theta_init), s.linkage,
+                              config.branch)
         r, dr = kin.ratio, kin.ratio_slope
         jl, cl = s.load.inertia, s.load.damping
         mass = crank_axle_inertia(p, config.spring, s) + jl * r * r
@@ -152,8 +134,7 @@ def reduced_terms(theta: Any, omega: Any, p: Any, config: DrivetrainConfig,
 def load_inertia(theta: Any, config: DrivetrainConfig, setup: Setup | None = None) -> Any:
     """The load's inertia reflected to the crank axle in kg m^2 at motor angle theta
     (rad): ``J_l r^2`` for the four-bar, ``J(theta_linkage)`` for a table load."""
-    check_instance("config", config, DrivetrainConfig)
-    theta = _numbers("theta (rad)", theta)
+    theta = _floats(theta)
     s = setup_or_default(setup)
     if s.table is not None:
         return mech.evaluate(s.table, linkage_angle(theta, config)).inertia
@@ -165,7 +146,7 @@ def reduced_rhs(x: Any, u: Any, p: Any, config: DrivetrainConfig,
                 setup: Setup | None = None, theta_init: Any = None) -> Any:
     """Right-hand side ``(dtheta, domega)`` in (rad/s, rad/s^2) of the reduced ODE
     for ``x = (theta_motor, omega_motor)`` and motor torque u in N m (Eq. 5a)."""
-    x, u = _numbers("x", x, 2), _numbers("u (N m)", u)
+    x, u = _floats(x), _floats(u)
     mass, q = reduced_terms(x[0], x[1], p, config, setup, theta_init)
     domega = (u + q) / mass
     if bk.is_symbolic(x, u, domega):
@@ -176,8 +157,7 @@ def reduced_rhs(x: Any, u: Any, p: Any, config: DrivetrainConfig,
 def kinetic_energy(x: Any, p: Any, config: DrivetrainConfig, setup: Setup | None = None) -> Any:
     """Kinetic energy in J, ``(J_c + J_l r^2) omega^2 / 2``, of the reduced state
     ``x = (theta_motor [rad], omega_motor [rad/s])`` (Eq. 5, Table 1 inertias)."""
-    check_instance("config", config, DrivetrainConfig)
-    x = _numbers("x", x, 2)
+    x = _floats(x)
     s = setup_or_default(setup)
     return 0.5 * (crank_axle_inertia(p, config.spring, s)
                   + load_inertia(x[0], config, s)) * x[1] ** 2
@@ -187,8 +167,7 @@ def dissipated_power(x: Any, config: DrivetrainConfig, setup: Setup | None = Non
     """Power loss in W, ``c_c omega^2 + c_l (r omega)^2`` (Table 1; a table load's
     ``c(theta) omega^2`` instead of the rocker's), plus the Coulomb friction's
     ``T_c tanh(omega / omega_s) omega`` if the setup has one."""
-    check_instance("config", config, DrivetrainConfig)
-    x = _numbers("x", x, 2)
+    x = _floats(x)
     s = setup_or_default(setup)
     if s.table is not None:
         c = mech.evaluate(s.table, linkage_angle(x[0], config)).damping
@@ -221,15 +200,13 @@ def dae_expressions(x: Any, z: Any, u: Any, p: Any, config: DrivetrainConfig,
     acceleration level ``domega_rocker = direction r domega_motor + r' omega_motor^2``
     (index 1).
     """
-    check_instance("config", config, DrivetrainConfig)
-    x, z, u = _numbers("x", x, 6), _numbers("z", z, 3), _numbers("u (N m)", u)
-    p = _numbers("p", p, config.spring.n_design)
+    x, z, u, p = _floats(x), _floats(z), _floats(u), _floats(p)
     s = setup_or_default(setup)
     _four_bar_only(s, "the DAE of Table 2")
     th_m, w_m, w_r, th_l, th_r, th_s = (x[i] for i in range(6))
     t_link, t_rock, t_spr = z[0], z[1], z[2]
     d = config.direction
-    kin = lk.kinematics(th_l, s.linkage, config.branch)
+    kin = lk.loop_closure(th_l, s.linkage, config.branch)
     jc = crank_axle_inertia(p, config.spring, s)
     dw_m = (u + t_spr - s.linkage.crank_damping * w_m - t_link) / jc
     dw_r = (t_rock - s.load.damping * w_r) / s.load.inertia
@@ -289,13 +266,11 @@ def consistent_dae_state(x_reduced: Any, config: DrivetrainConfig,
     ``theta_linkage = theta_init + direction theta_motor``, ``theta_rocker =
     psi(theta_linkage)``, ``omega_rocker = direction r omega_motor``, ``theta_spring =
     theta_motor``."""
-    check_instance("config", config, DrivetrainConfig)
-    _numbers("x_reduced", x_reduced, 2)
     s = setup_or_default(setup)
     _four_bar_only(s, "the Table 2 state")
     th, w = float(x_reduced[0]), float(x_reduced[1])
     th_l = linkage_angle(th, config)
-    kin = lk.kinematics(th_l, s.linkage, config.branch)
+    kin = lk.loop_closure(th_l, s.linkage, config.branch)
     return np.array([th, w, config.direction * kin.ratio * w, th_l, kin.psi, th])
 
 
@@ -304,12 +279,11 @@ def algebraic_states(x: np.ndarray, u: float, p: Any, config: DrivetrainConfig,
     """Solve ``f_alg = 0`` (Eq. 5b) for z (3,) in N m at DAE state x (6,) and input u
     (N m);
     ``f_alg`` is linear in z, so one Newton step from z = 0 is exact."""
-    check_instance("config", config, DrivetrainConfig)
-    x, u = _numbers("x", x, 6), check_number("u (N m)", u, positive=False)
-    p = _numbers("p", p, config.spring.n_design)
-    fn = model_functions(config, setup_or_default(setup))
+    x, u, p = _floats(x), float(u), _floats(p)
+    f_alg = model_functions(config, setup_or_default(setup)).f_alg
+    assert f_alg is not None, "the DAE of Table 2 is the four-bar's (see consistent_dae_state)"
     z0 = np.zeros(3)
-    res = np.asarray(fn.f_alg(x, z0, u, np.asarray(p, float))).ravel()
+    res = np.asarray(f_alg(x, z0, u, np.asarray(p, float))).ravel()
     jac = _alg_jacobian(config, setup_or_default(setup))
     jz = np.asarray(jac(x, z0, u, np.asarray(p, float)))
     return np.linalg.solve(jz, -res)
@@ -335,15 +309,9 @@ def simulate_reduced(torque: np.ndarray, design: Any, config: DrivetrainConfig,
     sample); returns the states (N+1, 2) in rad, rad/s."""
     from . import sim
 
-    check_instance("config", config, DrivetrainConfig)
-    _numbers("torque (N m)", torque)
-    _numbers("design", design, config.spring.n_design)
     fn = model_functions(config, setup_or_default(setup))
-    try:
-        run = sim.simulate(fn.f_red, x0, sample_time, np.asarray(torque, dtype=float)[:, None],
-                           np.asarray(design, dtype=float), substeps=substeps)
-    except ValueError as exc:
-        raise ValueError(f"simulate_reduced(torque, design, x0): {exc}") from exc
+    run = sim.simulate(fn.f_red, x0, sample_time, np.asarray(torque, dtype=float)[:, None],
+                       np.asarray(design, dtype=float), substeps=substeps)
     return run.states
 
 
@@ -354,20 +322,15 @@ def simulate_dae(torque: np.ndarray, design: Any, config: DrivetrainConfig, samp
     torque (N m) over intervals of ``sample_time`` s;
     returns the differential states (N+1, 6) and algebraic states (N+1, 3), starting
     from the state consistent with the reduced state ``x0``."""
-    check_instance("config", config, DrivetrainConfig)
-    if np.ndim(_numbers("torque (N m)", torque)) != 1 or np.size(torque) < 1:
-        raise ValueError(f"torque must be a 1-D array of at least one sample, got {torque!r}")
-    _numbers("design", design, config.spring.n_design)
-    _numbers("x0", x0, 2)
-    check_number("sample_time (s)", sample_time)
-    check_number("tol", tol, at_most=1.0)
     s = setup_or_default(setup)
     fn = model_functions(config, s)
+    f_ode, f_alg = fn.f_ode, fn.f_alg
+    assert f_ode is not None and f_alg is not None, "the DAE of Table 2 is the four-bar's"
     x = ca.SX.sym("x", 6)
     z = ca.SX.sym("z", 3)
     q = ca.SX.sym("q", 1 + config.spring.n_design)  # (u, p)
-    dae = {"x": x, "z": z, "p": q, "ode": fn.f_ode(x, z, q[0], q[1:]),
-           "alg": fn.f_alg(x, z, q[0], q[1:])}
+    dae = {"x": x, "z": z, "p": q, "ode": f_ode(x, z, q[0], q[1:]),
+           "alg": f_alg(x, z, q[0], q[1:])}
     step = ca.integrator("dae_step", "idas", dae, 0.0, sample_time,
                          {"abstol": tol, "reltol": tol})
     p = np.asarray(design, dtype=float)
@@ -389,14 +352,6 @@ def simulate_dae(torque: np.ndarray, design: Any, config: DrivetrainConfig, samp
     return np.array(xs), np.array(zs)
 
 
-def _numbers(name: str, value: Any, size: int | None = None) -> Any:
-    """A numeric argument as a float array after checking it (finite; ``size`` rows if
-    given); a CasADi symbol as it is."""
-    if bk.is_symbolic(value):
-        return value
-    if isinstance(value, list | tuple) and any(isinstance(v, bool) for v in value):
-        raise ArgumentTypeError(f"{name} must be numbers, got {value!r}")
-    arr = check_finite(name, value)
-    if size is not None and arr.shape[:1] != (size,):
-        raise ValueError(f"{name} must have {size} entries, got {value!r}")
-    return arr
+def _floats(value: Any) -> Any:
+    """A numeric argument as a float array (a CasADi symbol as it is)."""
+    return value if bk.is_symbolic(value) else np.asarray(value, dtype=float)

@@ -23,11 +23,7 @@ The one-sample map is built once per (rhs, Ts, substeps, method) and cached.
 from __future__ import annotations
 
 import ctypes
-import hashlib
 import numbers
-import os
-import shutil
-import subprocess
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,10 +31,8 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from ..core.stagewise import JIT_DIR
-
-__all__ = ["MAX_SUBSTEPS", "METHODS", "CompiledStep", "SimResult", "compiled_step", "simulate",
-           "step_function"]
+from ..core import jit
+from ..core.checks import check_instance, check_integer, check_number, check_vector
 
 METHODS = ("rk4",)
 #: Most RK4 substeps per sample (the one-sample map is unrolled; beyond this, use a
@@ -70,24 +64,8 @@ class SimResult:
         return int(self.controls.shape[0])
 
 
-# ------------------------------------------------------------------ validation
-def _check_sample_time(sample_time: float) -> float:
-    if isinstance(sample_time, bool) or not isinstance(sample_time, numbers.Real):
-        raise ValueError(f"sample_time must be a positive number of seconds, got {sample_time!r}")
-    ts = float(sample_time)
-    if not (np.isfinite(ts) and ts > 0):
-        raise ValueError(f"sample_time must be positive and finite (s), got {sample_time!r}")
-    return ts
-
-
-def _check_substeps(substeps: int) -> int:
-    if (isinstance(substeps, bool) or not isinstance(substeps, numbers.Integral)
-            or not 1 <= substeps <= MAX_SUBSTEPS):
-        raise ValueError(f"substeps must be an integer in [1, {MAX_SUBSTEPS}], got {substeps!r}")
-    return int(substeps)
-
-
-def _check_diverged(states: np.ndarray, ts: float, substeps: int) -> None:
+# ------------------------------------------------------------------ one sample
+def _diverged(states: np.ndarray, ts: float, substeps: int) -> None:
     """ValueError if the integration blew up (the sample is too coarse for the model)."""
     finite = np.all(np.isfinite(states), axis=1)
     if not np.all(finite):
@@ -97,9 +75,8 @@ def _check_diverged(states: np.ndarray, ts: float, substeps: int) -> None:
                          f"sample_time or more substeps)")
 
 
-def _check_rhs(rhs: ca.Function) -> tuple[int, int, int]:
-    if not isinstance(rhs, ca.Function):
-        raise ValueError(f"rhs must be a casadi.Function (x, u, p) -> dx, got {type(rhs)!r}")
+def _sizes(rhs: ca.Function) -> tuple[int, int, int]:
+    """(nx, nu, np) of a model ``rhs(x, u[, p]) -> dx``; ValueError for another shape."""
     if rhs.n_in() not in (2, 3) or rhs.n_out() < 1:
         raise ValueError(f"rhs must map (x, u[, p]) -> dx, got {rhs.n_in()} inputs")
     nx = rhs.numel_in(0)
@@ -108,38 +85,30 @@ def _check_rhs(rhs: ca.Function) -> tuple[int, int, int]:
     return nx, rhs.numel_in(1), rhs.numel_in(2) if rhs.n_in() == 3 else 0
 
 
-def _vector(value: object, size: int, name: str) -> np.ndarray:
-    try:
-        v = np.asarray(value, dtype=float).ravel()
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be a vector of {size} numbers, got {value!r}") from exc
-    if v.size != size:
-        raise ValueError(f"{name} must have {size} entries, got {v.size}")
-    if not np.all(np.isfinite(v)):
-        raise ValueError(f"{name} must be finite, got {v}")
-    return v
-
-
-# ------------------------------------------------------------------ one sample
 def step_function(rhs: ca.Function, sample_time: float, substeps: int = 8,
                   method: str = "rk4", compile: bool = False) -> ca.Function:
     """The one-sample map ``F(x, u, p) -> x(t + Ts)`` of ``rhs`` with u held constant,
     by ``substeps`` classical RK4 steps of ``Ts / substeps`` s. Built once per
     (rhs, Ts, substeps, method, compile), then cached; ``compile=True`` returns the
-    same map compiled to C (:func:`compiled_step`; the CasADi map if no C compiler
-    is found)."""
-    ts = _check_sample_time(sample_time)
-    m = _check_substeps(substeps)
+    same map compiled to C (:func:`ams.core.jit.compile_function`; the CasADi map if
+    no C compiler is found)."""
+    check_instance("rhs", rhs, ca.Function)
+    ts = check_number("sample_time (s)", sample_time)
+    m = check_integer("substeps", substeps, 1, MAX_SUBSTEPS)
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    nx, nu, npar = _check_rhs(rhs)
-    key = (id(rhs), ts, m, method, bool(compile))
+    return _step(rhs, ts, m, method, bool(compile))
+
+
+def _step(rhs: ca.Function, ts: float, m: int, method: str = "rk4",
+          compile: bool = False) -> ca.Function:
+    """:func:`step_function` of checked arguments."""
+    nx, nu, npar = _sizes(rhs)
+    key = (id(rhs), ts, m, method, compile)
     if key in _STEPS:
         return _STEPS[key][1]
     if compile:
-        plain = step_function(rhs, ts, m, method)
-        fast = compiled_step(plain)
-        step = ca.external(plain.name(), str(fast.library)) if fast is not None else plain
+        step = jit.compile_function(_step(rhs, ts, m, method))
         _STEPS[key] = (rhs, step)
         return step
     x = ca.SX.sym("x", nx)
@@ -172,9 +141,8 @@ def _accumulated(step: ca.Function, steps: int) -> ca.Function:
 # ------------------------------------------------------- compiled one-sample map
 class CompiledStep:
     """The one-sample map compiled to C and called through ctypes with fixed
-    buffers (a CasADi call from Python costs some 20-50 us, this about 2 us): set
-    ``x``, ``u``, ``p`` in place, call :meth:`advance`, read ``x`` (overwritten
-    with the state one sample later)."""
+    buffers, without CasADi's call overhead: set ``x``, ``u``, ``p`` in place, call
+    :meth:`advance`, read ``x`` (overwritten with the state one sample later)."""
 
     def __init__(self, step: ca.Function, library: Path) -> None:
         self.library = library
@@ -210,31 +178,13 @@ _COMPILED: dict[int, tuple[ca.Function, CompiledStep | None]] = {}
 
 
 def compiled_step(step: ca.Function) -> CompiledStep | None:
-    """:class:`CompiledStep` of a one-sample map (C source generated by CasADi,
-    compiled once with the system C compiler, cached under ``.cache/ams_jit`` by a
-    hash of the source); None if there is no C compiler."""
-    if id(step) in _COMPILED:
-        return _COMPILED[id(step)][1]
-    cc = shutil.which("gcc") or shutil.which("cc")
-    compiled = None
-    if cc is not None:
-        cg = ca.CodeGenerator(f"{step.name()}.c", {"with_header": False})
-        cg.add(step)
-        source = cg.dump()
-        digest = hashlib.sha256(source.encode()).hexdigest()[:16]
-        JIT_DIR.mkdir(parents=True, exist_ok=True)
-        lib = JIT_DIR / f"{step.name()}_{digest}.so"
-        if not lib.exists():
-            src = lib.with_suffix(f".{os.getpid()}.c")
-            src.write_text(source)
-            tmp = lib.with_suffix(f".{os.getpid()}.tmp")
-            subprocess.run([cc, "-O2", "-fPIC", "-shared", str(src), "-o", str(tmp), "-lm"],
-                           check=True, capture_output=True)
-            tmp.replace(lib)
-            src.unlink()
-        compiled = CompiledStep(step, lib)
-    _COMPILED[id(step)] = (step, compiled)
-    return compiled
+    """:class:`CompiledStep` of a one-sample map, compiled once by
+    :func:`ams.core.jit.function_library` (cached on disk by a hash of its C source);
+    None if there is no C compiler."""
+    if id(step) not in _COMPILED:
+        lib = jit.function_library(step)
+        _COMPILED[id(step)] = (step, CompiledStep(step, lib) if lib is not None else None)
+    return _COMPILED[id(step)][1]
 
 
 # ------------------------------------------------------------------ simulation
@@ -252,14 +202,14 @@ def simulate(rhs: ca.Function, x0: object, sample_time: float,
     ``measure`` is a buffer that is overwritten at the next sample (copy it to keep
     it). ``p``: the constant parameter vector of ``rhs``. Give exactly one of
     ``controls`` and ``controller``. ``compile``: evaluate the one-sample map in C
-    (:func:`compiled_step`; a new model compiles once, in a second or two, then
-    the library is reused from disk).
+    (:func:`compiled_step`; a new model compiles once, then the library is reused
+    from disk).
     """
-    nx, nu, npar = _check_rhs(rhs)
-    ts = _check_sample_time(sample_time)
-    plain = step_function(rhs, ts, substeps)
-    x = _vector(x0, nx, "x0")
-    pv = _vector(p, npar, "p")
+    plain = step_function(rhs, sample_time, substeps)
+    nx, nu, npar = _sizes(rhs)
+    ts, substeps = float(sample_time), int(substeps)
+    x, pv = (check_vector(name, value, size=size, min_size=0)
+             for name, value, size in (("x0", x0, nx), ("p", p, npar)))
     if (controls is None) == (controller is None):
         raise ValueError("give exactly one of controls (open loop) and controller (closed loop)")
     if controls is not None:
@@ -273,13 +223,13 @@ def simulate(rhs: ca.Function, x0: object, sample_time: float,
         if not np.all(np.isfinite(u)):
             raise ValueError("controls must be finite")
         n = u.shape[0]
-        acc = _accumulated(step_function(rhs, ts, substeps, compile=compile), n)
+        acc = _accumulated(_step(rhs, ts, substeps, compile=bool(compile)), n)
         xs = np.asarray(acc(x, u.T, np.repeat(pv[:, None], n, axis=1))).reshape(nx, n).T
         states = np.vstack([x, xs])
-        _check_diverged(states, ts, substeps)
-        ys = (np.array([np.atleast_1d(measure(s)) for s in states[:-1]])
-              if measure is not None else states[:-1].copy())
-        return SimResult(np.arange(n + 1) * ts, states, u[:, 0] if nu == 1 else u, ys)
+        _diverged(states, ts, substeps)
+        seen = (np.array([np.atleast_1d(measure(s)) for s in states[:-1]])
+                if measure is not None else states[:-1].copy())
+        return SimResult(np.arange(n + 1) * ts, states, u[:, 0] if nu == 1 else u, seen)
     if isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or steps < 1:
         raise ValueError(f"steps must be an integer >= 1 for a closed loop, got {steps!r}")
     if not callable(controller):
@@ -310,7 +260,7 @@ def simulate(rhs: ca.Function, x0: object, sample_time: float,
     if not np.all(np.isfinite(u)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(u), axis=1))[0])
         raise ValueError(f"controller returned a non-finite input at sample {bad}: {u[bad]}")
-    _check_diverged(states, ts, substeps)
+    _diverged(states, ts, substeps)
     return SimResult(np.arange(n + 1) * ts, states, u[:, 0] if nu == 1 else u, np.array(ys))
 
 

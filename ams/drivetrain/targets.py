@@ -12,21 +12,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.checks import ArgumentTypeError, check_finite, check_number
-
-__all__ = ["fourbar_load_torque", "slider_crank_inertial_torque", "slider_crank_position",
-           "slider_crank_velocity_ratio"]
-
 
 def slider_crank_position(theta, crank: float, rod: float) -> np.ndarray:
     """Slider position x in m of a centred slider-crank, ``r cos(theta) +
     sqrt(l^2 - r^2 sin^2(theta))``, for crank angle theta (rad), crank r and rod
-    l in m. Raises ``ValueError`` unless ``0 < r < l``."""
-    check_number("crank (m)", crank)
-    check_number("rod (m)", rod)
-    if not (0 < crank < rod):
-        raise ValueError(f"a slider-crank needs 0 < crank < rod, got crank={crank}, rod={rod}")
-    theta = check_finite("theta (rad)", theta)
+    l in m (``0 < r < l``)."""
+    theta = np.asarray(theta, dtype=float)
     return crank * np.cos(theta) + np.sqrt(rod**2 - (crank * np.sin(theta)) ** 2)
 
 
@@ -42,7 +33,6 @@ def _slider_crank_derivatives(theta, crank: float, rod: float):
 def slider_crank_velocity_ratio(theta, crank: float, rod: float) -> np.ndarray:
     """dx/dtheta in m/rad of a centred slider-crank (see ``slider_crank_position``):
     ``x' = -r sin - r^2 sin cos / sqrt(l^2 - r^2 sin^2)``."""
-    slider_crank_position(theta, crank, rod)  # validates theta and the lengths
     return _slider_crank_derivatives(theta, crank, rod)[0]
 
 
@@ -55,9 +45,6 @@ def slider_crank_inertial_torque(theta, crank: float, rod: float, mass: float,
     ``x' = -r sin - r^2 sin cos / s`` and
     ``x'' = -r cos - r^2 cos(2 theta)/s - r^4 sin^2 cos^2 / s^3``.
     """
-    check_number("mass (kg)", mass, allow_zero=True)
-    check_number("speed (rad/s)", speed, positive=False)
-    slider_crank_position(theta, crank, rod)  # validates theta and the lengths
     dx, ddx = _slider_crank_derivatives(theta, crank, rod)
     return mass * dx * ddx * speed**2
 
@@ -73,15 +60,11 @@ def fourbar_load_torque(theta, speed: float, setup=None, branch: int = 1,
     so the crank supplies ``J_l r r' omega^2 + c_l r^2 omega``. The first term is what
     a spring can take over; the second, if ``damping``, has a mean no spring delivers.
     """
-    from ..core.params import Setup, setup_or_default
-    from .linkage import check_crank_rocker, kinematics
+    from ..core.params import setup_or_default
+    from .linkage import loop_closure
 
     setup = setup_or_default(setup)
-    if not isinstance(setup, Setup):
-        raise ArgumentTypeError(f"setup must be a params.Setup, got {setup!r}")
-    check_number("speed (rad/s)", speed, positive=False)
-    check_crank_rocker(setup.linkage)
-    k = kinematics(check_finite("theta (rad)", theta), setup.linkage, branch)
+    k = loop_closure(np.asarray(theta, dtype=float), setup.linkage, branch)
     torque = setup.load.inertia * k.ratio * k.ratio_slope * speed**2
     if damping:
         torque = torque + setup.load.damping * k.ratio**2 * speed

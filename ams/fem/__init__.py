@@ -19,6 +19,14 @@ Pipeline (one concept per module):
 * ``ams.fem.design.femm_lua`` - a FEMM 4.2 Lua script of a geometry and its torque sweep;
 * ``ams.fem.drawing`` - drawings of a geometry and its field.
 
+Arguments are checked once, at the boundary: the configuration objects (magnets, rings,
+geometries, materials, :class:`MeshSpec`, and the design's ``GeometryLimits``,
+``DesignSpace``, ``DesignProblem``) validate themselves on construction; the functions
+named here and in :mod:`ams.fem.design`, and the file readers, check their arguments
+before any work (a ``ValueError`` or ``TypeError`` naming the parameter, its value and
+what was expected). Every other function of the sub-modules takes such validated objects
+and does not check them again.
+
 Units: SI (m, T, A/m, Wb/m, N m/m); angles in radians.
 """
 

@@ -19,35 +19,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from ..core.checks import ArgumentTypeError, check_finite, check_integer
-
-__all__ = [
-    "Pattern", "gradients", "local_stiffness", "magnet_load", "pattern", "scatter",
-]
-
-
-def _check_index(name: str, value: np.ndarray, size: int, low: int = 0) -> np.ndarray:
-    """``value`` as a 2-D integer array of indices in ``[low, size)`` (``low = -1``: -1
-    marks a fixed, Dirichlet node)."""
-    if isinstance(value, bool | str) or value is None:
-        raise ArgumentTypeError(f"{name} must be an integer array, got {value!r}")
-    arr = np.asarray(value)
-    if arr.dtype.kind not in "iu" or arr.ndim != 2:
-        raise ArgumentTypeError(f"{name} must be a 2-D integer array, got {arr.dtype} of "
-                                f"shape {arr.shape}")
-    if arr.size and (arr.min() < low or arr.max() >= size):
-        raise ValueError(f"{name} must index [{low}, {size}), got values in "
-                         f"[{arr.min()}, {arr.max()}]")
-    return arr
-
-
-def _check_grad(area: np.ndarray, grad: np.ndarray) -> np.ndarray:
-    grad = check_finite("grad (1/m)", grad)
-    if area.ndim != 1 or grad.shape != (area.size, 2, 3):
-        raise ValueError(f"area must be (n,) and grad (n, 2, 3), got {area.shape} and "
-                         f"{grad.shape}")
-    return grad
-
 
 def gradients(xy: np.ndarray, tri: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Areas (m^2) and shape-function gradients (1/m) of triangles.
@@ -56,26 +27,18 @@ def gradients(xy: np.ndarray, tri: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     (n,) and ``grad`` (n, 2, 3) with ``grad[e, :, i]`` the gradient of the hat function of
     local node ``i``.
     """
-    xy = check_finite("xy (m)", xy)
-    if xy.ndim != 2 or xy.shape[1] != 2:
-        raise ValueError(f"xy must be an (n, 2) array of node positions, got shape {xy.shape}")
-    tri = _check_index("tri", tri, xy.shape[0])
     p = xy[tri]  # (n, 3, 2)
     x, y = p[..., 0], p[..., 1]
     # gradient of phi_i = (y_j - y_k, x_k - x_j) / (2 area), (i, j, k) cyclic
     b = np.stack([y[:, 1] - y[:, 2], y[:, 2] - y[:, 0], y[:, 0] - y[:, 1]], axis=1)
     c = np.stack([x[:, 2] - x[:, 1], x[:, 0] - x[:, 2], x[:, 1] - x[:, 0]], axis=1)
     area2 = x[:, 0] * b[:, 0] + x[:, 1] * b[:, 1] + x[:, 2] * b[:, 2]
-    if np.any(area2 <= 0):
-        raise ValueError("degenerate or clockwise triangle in the mesh (xy, tri)")
     grad = np.stack([b, c], axis=1) / area2[:, None, None]
     return 0.5 * area2, grad
 
 
 def local_stiffness(area: np.ndarray, grad: np.ndarray) -> np.ndarray:
     """Element matrices ``area * G^T G`` (n, 3, 3), dimensionless (multiply by ``nu``)."""
-    area = check_finite("area (m^2)", area, non_negative=True)
-    grad = _check_grad(area, grad)
     return area[:, None, None] * np.einsum("eki,ekj->eij", grad, grad)
 
 
@@ -84,14 +47,6 @@ def magnet_load(area: np.ndarray, grad: np.ndarray, nu: np.ndarray, br: np.ndarr
 
     ``br`` (n, 2) is the element's mean remanence vector (T), ``nu`` (n,) its reluctivity.
     """
-    area = check_finite("area (m^2)", area, non_negative=True)
-    grad = check_finite("grad (1/m)", grad)
-    grad = _check_grad(area, grad)
-    nu = check_finite("nu (m/H)", nu, non_negative=True)
-    br = check_finite("br (T)", br)
-    if nu.shape != area.shape or br.shape != (area.size, 2):
-        raise ValueError(f"nu must be ({area.size},) and br ({area.size}, 2), got {nu.shape} "
-                         f"and {br.shape}")
     rot = br[:, 0, None] * grad[:, 1, :] - br[:, 1, None] * grad[:, 0, :]
     return (area * nu)[:, None] * rot
 
@@ -120,8 +75,6 @@ class Pattern:
 def pattern(dofs: np.ndarray, n_dof: int) -> Pattern:
     """Build the CSR pattern and scatter map of element matrices on ``dofs`` (n, 3) (integer
     ids, no units; the entries keep the units of the element matrices summed later)."""
-    n_dof = check_integer("n_dof", n_dof, low=1, high=10**9)
-    dofs = _check_index("dofs", dofs, n_dof, low=-1)
     rows = np.repeat(dofs, 3, axis=1).reshape(-1)
     cols = np.tile(dofs, (1, 3)).reshape(-1)
     keep = (rows >= 0) & (cols >= 0)
@@ -139,11 +92,6 @@ def pattern(dofs: np.ndarray, n_dof: int) -> Pattern:
 def scatter(dofs: np.ndarray, fe: np.ndarray, n_dof: int) -> np.ndarray:
     """Sum element vectors ``fe`` (n, 3) into a global vector on ``dofs`` (-1: dropped); the
     result has the units of ``fe`` (A for loads and residuals)."""
-    n_dof = check_integer("n_dof", n_dof, low=1, high=10**9)
-    dofs = _check_index("dofs", dofs, n_dof, low=-1)
-    fe = check_finite("fe", fe)
-    if fe.shape != dofs.shape:
-        raise ValueError(f"fe must have the shape {dofs.shape} of dofs, got {fe.shape}")
     d = dofs.reshape(-1)
     keep = d >= 0
     return np.bincount(d[keep], weights=fe.reshape(-1)[keep], minlength=n_dof)

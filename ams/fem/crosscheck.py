@@ -37,34 +37,21 @@ from skfem import (
 from skfem import solve as skfem_solve
 from skfem.helpers import dot, grad
 
-from ..core.checks import check_finite, check_instance, check_integer, check_number
 from . import assemble
 from .geometry import SpringGeometry
-from .materials import MU0
+from .materials import MU0, LinearMaterial
 from .mesh import PolarMesh, global_xy, rotation_steps, triangles
 from .solver import Model, solve
-
-__all__ = ["MIDPOINTS", "Crosscheck", "crosscheck", "element_materials", "rel_diff",
-           "remanence", "skfem_problem"]
 
 #: Edge-midpoint quadrature on scikit-fem's reference triangle (0,0), (1,0), (0,1).
 MIDPOINTS = (np.array([[0.5, 0.5, 0.0], [0.0, 0.5, 0.5]]), np.full(3, 1.0 / 6.0))
 
 
-def _check_points(name: str, value: np.ndarray) -> np.ndarray:
-    arr = check_finite(f"{name} (m)", value)
-    if arr.ndim < 2 or arr.shape[0] != 2:
-        raise ValueError(f"{name} must be a (2, n, ...) array of points, got shape {arr.shape}")
-    return arr
-
-
 def element_materials(geom: SpringGeometry, centroid: np.ndarray, alpha: float
                       ) -> tuple[np.ndarray, np.ndarray]:
     """Reluctivity (m/H) and magnet id (-1: none) of elements with ``centroid`` (2, n) in m
-    (global frame), the rotor turned by ``alpha`` rad; magnets override the back iron."""
-    check_instance("geom", geom, SpringGeometry)
-    centroid = _check_points("centroid", centroid)
-    check_number("alpha (rad)", alpha, positive=False)
+    (global frame), the rotor turned by ``alpha`` rad; magnets override the back iron.
+    Linear iron only (``ValueError`` for a B-H curve)."""
     r = np.hypot(centroid[0], centroid[1])
     th = np.arctan2(centroid[1], centroid[0])
     nu = np.full(r.size, 1.0 / MU0)
@@ -73,6 +60,9 @@ def element_materials(geom: SpringGeometry, centroid: np.ndarray, alpha: float
     g1, g2 = geom.gap
     for part, sel, turn in ((geom.rotor, r < g1, alpha), (geom.stator, r > g2, 0.0)):
         if part.iron is not None:
+            if not isinstance(part.iron, LinearMaterial):
+                raise ValueError("the scikit-fem cross-check needs linear iron, got "
+                                 f"{part.iron.name!r}")
             nu[sel & (part.iron_r_in < r) & (r < part.iron_r_out)] = 1.0 / (MU0 * part.iron.mu_r)
         for i, m in enumerate(part.magnets):
             inside = sel & (m.r_in < r) & (r < m.r_out) & m.contains_angle(th - turn)
@@ -85,9 +75,6 @@ def element_materials(geom: SpringGeometry, centroid: np.ndarray, alpha: float
 def remanence(geom: SpringGeometry, x: np.ndarray, mag: np.ndarray, alpha: float) -> np.ndarray:
     """Remanence (T), shape (2, n_elements, n_points), at quadrature points ``x`` (2, n, q)
     in m (global frame) of elements with magnet ids ``mag``, rotor turned by ``alpha``."""
-    check_instance("geom", geom, SpringGeometry)
-    x = _check_points("x", x)
-    check_number("alpha (rad)", alpha, positive=False)
     th = np.arctan2(x[1], x[0])
     br = np.zeros_like(x)
     n_rot = len(geom.rotor.magnets)
@@ -115,8 +102,6 @@ def magnet_load(v, w):
 def skfem_problem(mesh: PolarMesh, k: int) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
     """scikit-fem's stiffness (A/Wb), load (A) and Dirichlet nodes for ``mesh`` with the
     rotor turned by ``k`` cells, in ``mesh``'s node order."""
-    check_instance("mesh", mesh, PolarMesh)
-    k = check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     geom = mesh.geometry
     alpha = k * mesh.cell_angle
     m = MeshTri(np.ascontiguousarray(global_xy(mesh, k).T),
@@ -130,14 +115,13 @@ def skfem_problem(mesh: PolarMesh, k: int) -> tuple[sp.csr_matrix, np.ndarray, n
     return kmat, f, m.boundary_nodes()
 
 
-def rel_diff(a, b) -> float:
-    """``max |a - b| / max |b|`` (-) for dense or sparse arrays."""
+def rel_diff(a: np.ndarray | sp.spmatrix | float,
+             b: np.ndarray | sp.spmatrix | float) -> float:
+    """``max |a - b| / max |b|`` (-) for dense or sparse arrays (``b`` not all zero)."""
     if not hasattr(a, "toarray"):
-        a = check_finite("a", a)
+        a = np.asarray(a, dtype=float)
     if not hasattr(b, "toarray"):
-        b = check_finite("b", b)
-        if not np.any(b):
-            raise ValueError("b must not be all zero (it scales the difference)")
+        b = np.asarray(b, dtype=float)
     d = a - b
     d = d.toarray() if hasattr(d, "toarray") else np.asarray(d)
     scale = b.toarray() if hasattr(b, "toarray") else np.asarray(b)
@@ -162,8 +146,7 @@ class Crosscheck:
 def crosscheck(model: Model, angles: tuple[float, ...]) -> list[Crosscheck]:
     """Assemble and solve ``model`` (linear materials) with ``ams`` and with scikit-fem at
     each rotor angle in ``angles`` (rad, whole cells) and compare (see the module text)."""
-    check_instance("model", model, Model)
-    angles = tuple(check_finite("angles (rad)", angles).ravel())
+    angles = tuple(np.asarray(angles, dtype=float).ravel())
     if model.nonlinear:
         raise ValueError("crosscheck: model has B-H iron; expected linear materials only")
     mesh = model.mesh

@@ -12,7 +12,6 @@ import numpy as np
 from matplotlib.patches import Wedge
 from matplotlib.tri import Triangulation
 
-from ..core.checks import check_bool, check_instance, check_integer
 from .geometry import SpringGeometry
 
 IRON_COLOR = "0.72"
@@ -23,9 +22,6 @@ def draw_geometry(ax: plt.Axes, geometry: SpringGeometry, filled: bool = True,
                   arrows: bool = True) -> None:
     """Draw ``geometry`` into ``ax`` (mm): irons grey, magnets red (magnetised outward) or
     blue (inward) with arrows; ``filled=False`` draws outlines only."""
-    check_instance("geometry", geometry, SpringGeometry)
-    check_bool("filled", filled)
-    check_bool("arrows", arrows)
     kw = {"lw": 0.8, "ec": "k"}
     for part in (geometry.rotor, geometry.stator):
         if part.iron is not None:
@@ -59,11 +55,6 @@ def draw_field(ax: plt.Axes, picture: dict, n_lines: int = 24) -> object:
     """``|B|`` colour map and flux lines of a field ``picture`` (keys ``xy``, ``tri``, ``b``,
     ``a``, ``geometry``, as from ``ams.results.component_design.field_picture``); returns
     the colour map's mappable (for a colour bar)."""
-    check_instance("picture", picture, dict)
-    missing = {"xy", "tri", "b", "a", "geometry"} - picture.keys()
-    if missing:
-        raise ValueError(f"picture lacks the keys {sorted(missing)}")
-    n_lines = check_integer("n_lines", n_lines, low=1, high=1000)
     xy = 1e3 * np.asarray(picture["xy"])
     tri = Triangulation(xy[:, 0], xy[:, 1], picture["tri"])
     pc = ax.tripcolor(tri, facecolors=picture["b"], cmap="magma", vmin=0.0,
@@ -74,4 +65,3 @@ def draw_field(ax: plt.Axes, picture: dict, n_lines: int = 24) -> object:
     return pc
 
 
-__all__ = ["draw_field", "draw_geometry"]

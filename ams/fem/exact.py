@@ -27,15 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.checks import check_finite, check_instance, check_integer, check_number, check_sequence
 from .geometry import Magnet, Part, SpringGeometry, unique_radii
 from .materials import MU0, BHCurve, LinearMaterial
-
-__all__ = [
-    "Annuli", "ExactSpring", "HarmonicSolution", "annuli", "exact_flux_density",
-    "exact_solution", "exact_torque", "potential_coefficients", "solve_harmonics",
-    "source_coefficients",
-]
 
 
 @dataclass(frozen=True)
@@ -71,10 +64,11 @@ def _annulus_mu(part: Part, r1: float, r2: float) -> tuple[float, tuple[Magnet, 
 
 def annuli(geometry: SpringGeometry) -> Annuli:
     """Split ``geometry`` into annuli of uniform permeability (``ValueError`` if it can't)."""
-    check_instance("geometry", geometry, SpringGeometry)
     rot, sta = geometry.rotor, geometry.stator
     radii = unique_radii(list(rot.breakpoints()) + list(sta.breakpoints()))
-    mu, rm, sm = [], [], []
+    mu: list[float] = []
+    rm: list[tuple[Magnet, ...]] = []
+    sm: list[tuple[Magnet, ...]] = []
     for r1, r2 in zip(radii[:-1], radii[1:], strict=True):
         if r2 <= rot.r_out + 1e-12:
             m, mags = _annulus_mu(rot, r1, r2)
@@ -107,8 +101,7 @@ def source_coefficients(mags: tuple[Magnet, ...], k: np.ndarray) -> tuple[np.nda
     (``s`` from :attr:`~ams.fem.geometry.Magnet.slope`), so both components are sums of
     exponentials.
     """
-    check_sequence("mags", mags, Magnet, min_size=0)
-    k = check_finite("k (harmonic orders)", k)
+    k = np.asarray(k, dtype=float)
     br = np.zeros(k.shape, dtype=complex)
     bt = np.zeros(k.shape, dtype=complex)
     for m in mags:
@@ -149,18 +142,11 @@ def _particular(k: np.ndarray, s: np.ndarray, r: float | np.ndarray):
 
 def solve_harmonics(radii: np.ndarray, mu_r: np.ndarray, br_k: np.ndarray, bt_k: np.ndarray,
                     k: np.ndarray) -> HarmonicSolution:
-    """Solve the interface system for harmonics ``k >= 1`` (K,), sources (K, m) in T."""
-    radii = check_finite("radii (m)", radii, non_negative=True)
-    mu_r = check_finite("mu_r (-)", mu_r)
-    k = check_finite("k (harmonic orders)", k)
-    if np.any(mu_r <= 0):
-        raise ValueError(f"mu_r must be positive, got {mu_r!r}")
-    if radii.ndim != 1 or radii.size < 2 or radii[0] <= 0 or np.any(np.diff(radii) <= 0) \
-            or mu_r.shape != (radii.size - 1,):
-        raise ValueError(f"radii must be positive and increasing with one mu_r per annulus, "
-                         f"got radii {radii!r} and mu_r {mu_r!r}")
-    if k.ndim != 1 or k.size == 0 or np.any(k < 1):
-        raise ValueError(f"k must be harmonic orders >= 1, got {k!r}")
+    """Solve the interface system for harmonics ``k >= 1`` (K,), sources (K, m) in T;
+    ``radii`` (m+1,) increasing (m), ``mu_r`` (m,) positive."""
+    radii = np.asarray(radii, dtype=float)
+    mu_r = np.asarray(mu_r, dtype=float)
+    k = np.asarray(k, dtype=float)
     m = mu_r.size
     nu = 1.0 / (MU0 * mu_r)
     s = 1j * k[:, None] * br_k - bt_k
@@ -169,7 +155,7 @@ def solve_harmonics(radii: np.ndarray, mu_r: np.ndarray, br_k: np.ndarray, bt_k:
     mat = np.zeros((n_k, 2 * m, 2 * m), dtype=complex)
     rhs = np.zeros((n_k, 2 * m), dtype=complex)
 
-    def basis(j, r):
+    def basis(j: int, r: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Values and derivatives of the two homogeneous solutions of annulus j at r."""
         u = (r / radii[j + 1]) ** kf
         v = (radii[j] / r) ** kf
@@ -203,11 +189,8 @@ def solve_harmonics(radii: np.ndarray, mu_r: np.ndarray, br_k: np.ndarray, bt_k:
 
 
 def potential_coefficients(sol: HarmonicSolution, r: float) -> tuple[np.ndarray, np.ndarray]:
-    """``A_k(r)`` (Wb/m) and ``A_k'(r)`` (T) for all harmonics at radius ``r`` (m)."""
-    check_instance("sol", sol, HarmonicSolution)
-    check_number("r (m)", r, at_most=float(sol.radii[-1]))
-    if r < sol.radii[0]:
-        raise ValueError(f"r must lie in the annuli {sol.radii[0]}..{sol.radii[-1]} m, got {r!r}")
+    """``A_k(r)`` (Wb/m) and ``A_k'(r)`` (T) for all harmonics at radius ``r`` (m, inside the
+    annuli)."""
     j = int(np.clip(np.searchsorted(sol.radii, r) - 1, 0, sol.radii.size - 2))
     kf = sol.k.astype(float)
     u = (r / sol.radii[j + 1]) ** kf
@@ -232,8 +215,6 @@ def exact_solution(geometry: SpringGeometry, n_harmonics: int = 600) -> ExactSpr
 
     The ``k = 0`` (rotationally symmetric) part carries no torque and is omitted.
     """
-    check_instance("geometry", geometry, SpringGeometry)
-    n_harmonics = check_integer("n_harmonics", n_harmonics, low=1, high=10**5)
     ann = annuli(geometry)
     k = np.arange(1, n_harmonics + 1)
     m = ann.mu_r.size
@@ -250,15 +231,9 @@ def exact_solution(geometry: SpringGeometry, n_harmonics: int = 600) -> ExactSpr
 
 def exact_torque(exact: ExactSpring, angles: np.ndarray, radius: float | None = None) -> np.ndarray:
     """Exact torque on the rotor (N m/m) at rotor ``angles`` (rad), from the Maxwell stress
-    on the circle ``radius`` (m; default mid air gap)."""
-    check_instance("exact", exact, ExactSpring)
-    angles = check_finite("angles (rad)", angles)
-    if radius is not None:
-        check_number("radius (m)", radius)
+    on the circle ``radius`` (m, inside the air gap; default mid air gap)."""
     g1, g2 = exact.geometry.gap
     r = 0.5 * (g1 + g2) if radius is None else float(radius)
-    if not g1 < r < g2:
-        raise ValueError(f"radius {r} m is not inside the air gap {g1}..{g2} m")
     ar, dar = potential_coefficients(exact.rotor, r)
     as_, das = potential_coefficients(exact.stator, r)
     k = exact.rotor.k.astype(float)
@@ -274,16 +249,7 @@ def exact_flux_density(exact: ExactSpring, angle: float, r: np.ndarray,
                        theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Exact ``(B_r, B_theta)`` (T) at points ``(r, theta)`` (m, rad; global frame) with the
     rotor turned by ``angle`` (rad); the ``k = 0`` part is omitted (it vanishes for
-    alternating magnets)."""
-    check_instance("exact", exact, ExactSpring)
-    check_number("angle (rad)", angle, positive=False)
-    r = check_finite("r (m)", r, non_negative=True)
-    theta = check_finite("theta (rad)", theta)
-    if r.shape != theta.shape:
-        raise ValueError(f"r and theta must have one shape, got {r.shape} and {theta.shape}")
-    outer = exact.geometry.stator.r_out
-    if np.any(r > outer):
-        raise ValueError(f"r must lie inside the spring (at most {outer} m), got {r!r}")
+    alternating magnets); ``r`` and ``theta`` of one shape, ``r`` inside the spring."""
     r = np.asarray(r, dtype=float)
     theta = np.asarray(theta, dtype=float)
     k = exact.rotor.k.astype(float)

@@ -24,10 +24,7 @@ import numpy as np
 import qdldl
 import scipy.sparse as sp
 
-from ..core.checks import check_finite, check_instance, check_integer
 from .mesh import PolarMesh, triangles
-
-__all__ = ["Factor", "FactorCache", "factorise", "new_cache"]
 
 
 @dataclass
@@ -35,7 +32,7 @@ class _Pattern:
     indptr: np.ndarray
     rows: np.ndarray
     keys: np.ndarray  # sorted keys col * n_dof + row of the upper triangle
-    solver: object = None  # qdldl.Solver once the first matrix is factorised
+    solver: qdldl.Solver | None = None  # set when the first matrix is factorised
 
 
 @dataclass
@@ -67,7 +64,7 @@ class Factor:
     factorised matrix's row ``perm[d]``. The factors live in a solver shared by all
     angles of one pattern class: a later :func:`factorise` of that class overwrites them."""
 
-    solver: object
+    solver: qdldl.Solver
     perm: np.ndarray
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
@@ -134,20 +131,6 @@ def factorise(cache: FactorCache, mesh: PolarMesh, dof: np.ndarray, n_dof: int, 
     """Factorise the global matrix of element matrices ``ke`` (all triangles, mesh order;
     in m/H: reluctivity times the dimensionless ``area G^T G``) with the rotor turned by
     ``k`` cells; ``dof`` maps node -> free dof (-1: Dirichlet)."""
-    check_instance("cache", cache, FactorCache)
-    check_instance("mesh", mesh, PolarMesh)
-    n_dof = check_integer("n_dof", n_dof, low=1, high=10**9)
-    dof = np.asarray(dof)
-    if dof.dtype.kind not in "iu" or dof.shape != (mesh.xy.shape[0],):
-        raise ValueError(f"dof must map the mesh's {mesh.xy.shape[0]} nodes to integers, got "
-                         f"{dof.dtype} of shape {dof.shape}")
-    if dof.size and int(dof.max()) + 1 != n_dof:
-        raise ValueError(f"n_dof = {n_dof} does not match dof, whose free dofs are numbered "
-                         f"0 to {int(dof.max())}")
-    k = check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
-    ke = check_finite("ke (m/H)", ke)
-    if ke.shape != (mesh.tri.shape[0], 3, 3):
-        raise ValueError(f"ke must be ({mesh.tri.shape[0]}, 3, 3), got {ke.shape}")
     pat, pos, perm = _positions(cache, mesh, dof, n_dof, k)
     flat = pos >= 0
     data = np.bincount(pos[flat], weights=ke.reshape(-1)[flat], minlength=pat.keys.size)

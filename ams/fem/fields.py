@@ -13,13 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.checks import check_instance
 from .mesh import ROTOR, triangles
 from .solver import Model, Solution
-
-__all__ = [
-    "ElementField", "element_field", "energy_density", "grad_a", "stored_energy",
-]
 
 
 @dataclass(frozen=True)
@@ -37,16 +32,12 @@ class ElementField:
 
 def grad_a(model: Model, sol: Solution) -> np.ndarray:
     """``grad A_z`` per triangle (T), in each triangle's own frame, shape (n, 2)."""
-    check_instance("model", model, Model)
-    check_instance("sol", sol, Solution)
     tri = triangles(model.mesh, sol.k)
     return np.einsum("eki,ei->ek", model.grad, sol.a[tri])
 
 
 def element_field(model: Model, sol: Solution) -> ElementField:
     """Flux density per triangle (T) in the global frame, with its polar components."""
-    check_instance("model", model, Model)
-    check_instance("sol", sol, Solution)
     mesh = model.mesh
     g = grad_a(model, sol)
     bx, by = g[:, 1], -g[:, 0]  # own frame
@@ -66,8 +57,6 @@ def element_field(model: Model, sol: Solution) -> ElementField:
 
 def energy_density(model: Model, sol: Solution) -> np.ndarray:
     """Stored energy density per triangle (J/m^3); see the module docstring."""
-    check_instance("model", model, Model)
-    check_instance("sol", sol, Solution)
     g = grad_a(model, sol)
     b = np.stack([g[:, 1], -g[:, 0]], axis=1)
     d = b - model.br  # br is zero outside magnets
@@ -80,6 +69,4 @@ def energy_density(model: Model, sol: Solution) -> np.ndarray:
 
 def stored_energy(model: Model, sol: Solution) -> float:
     """Total stored energy per metre of axial length (J/m)."""
-    check_instance("model", model, Model)
-    check_instance("sol", sol, Solution)
     return float(np.sum(model.area * energy_density(model, sol)))

@@ -20,15 +20,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.checks import (
-    check_bool,
-    check_instance,
-    check_integer,
-    check_number,
-    check_sequence,
-    check_vector,
-)
-from .materials import AIR, BHCurve, LinearMaterial, MagnetMaterial, Material, load_magnet
+from ..core.checks import check_bool, check_instance, check_integer, check_number, check_sequence
+from .materials import AIR as AIR
+from .materials import BHCurve, LinearMaterial, MagnetMaterial, Material, load_magnet
 
 PATTERNS = ("radial", "parallel", "halbach")
 TWO_PI = 2.0 * np.pi
@@ -65,16 +59,16 @@ class Magnet:
         check_instance("material", self.material, MagnetMaterial)
         for name in ("center", "arc", "r_in", "r_out", "direction", "twist"):
             value = getattr(self, name)
-            if not isinstance(value, int | float | np.floating | np.integer) or not np.isfinite(
-                    value):
+            if isinstance(value, bool) or not isinstance(
+                    value, int | float | np.floating | np.integer) or not np.isfinite(value):
                 raise ValueError(f"magnet {name} must be a finite number, got {value!r}")
-        if self.pattern not in PATTERNS:
+        if not isinstance(self.pattern, str) or self.pattern not in PATTERNS:
             raise ValueError(f"magnet pattern must be one of {PATTERNS}, got {self.pattern!r}")
         if not (0.0 < self.arc <= TWO_PI * (1 + 1e-12)):
             raise ValueError(f"magnet pole arc must be in (0, 2 pi] rad, got {self.arc}")
         if not (0.0 <= self.r_in < self.r_out):
             raise ValueError(
-                f"magnet radii out of order: r_in={self.r_in} m must be < r_out={self.r_out} m"
+                f"magnet radii out of order: need 0 <= r_in={self.r_in} m < r_out={self.r_out} m"
             )
 
     @property
@@ -132,16 +126,11 @@ class Part:
         if self.iron is not None:
             check_instance("iron", self.iron, (LinearMaterial, BHCurve))
         object.__setattr__(self, "magnets", tuple(self.magnets))
-        for name in ("r_in", "r_out", "iron_r_in", "iron_r_out"):
-            if not np.isfinite(getattr(self, name)):
-                raise ValueError(f"ring {name} must be finite (m), got {getattr(self, name)!r}")
         if not (0.0 < self.r_in < self.r_out):
             raise ValueError(
                 f"ring radii out of order: need 0 < r_in={self.r_in} m < r_out={self.r_out} m"
             )
         if self.iron is not None:
-            if not isinstance(self.iron, LinearMaterial | BHCurve):
-                raise ValueError(f"iron must be a LinearMaterial or BHCurve, got {self.iron!r}")
             if not (self.r_in <= self.iron_r_in < self.iron_r_out <= self.r_out):
                 raise ValueError(
                     f"back iron iron_r_in..iron_r_out = {self.iron_r_in}..{self.iron_r_out} m "
@@ -182,8 +171,8 @@ class SpringGeometry:
     stator: Part
 
     def __post_init__(self) -> None:
-        check_instance("rotor", self.rotor, Part)
-        check_instance("stator", self.stator, Part)
+        for name in ("rotor", "stator"):
+            check_instance(name, getattr(self, name), Part)
         if not self.rotor.r_out < self.stator.r_in:
             raise ValueError(
                 f"rings overlap: rotor outer radius {self.rotor.r_out} m must be below the "
@@ -209,10 +198,9 @@ class SpringGeometry:
 
 def unique_radii(r: list[float]) -> np.ndarray:
     """The radii (m) ``r`` sorted, with those closer than 1e-12 (relative) merged."""
-    r = list(check_vector("r (m)", r, non_negative=True))
-    r = np.sort(np.asarray(r, dtype=float))
-    keep = np.concatenate([[True], np.diff(r) > 1e-12 * max(r[-1], 1.0)])
-    return r[keep]
+    radii = np.sort(np.asarray(r, dtype=float))
+    keep = np.concatenate([[True], np.diff(radii) > 1e-12 * max(radii[-1], 1.0)])
+    return radii[keep]
 
 
 def _overlap(a: Magnet, b: Magnet) -> bool:
@@ -240,24 +228,23 @@ def pole_magnets(
     ``pole_arc`` is the pole coverage as a fraction of the pole pitch ``pi/n_pole_pairs``
     (0 < pole_arc <= 1); magnet ``i`` is centred at ``offset + i pi/n_pole_pairs`` (rad) and
     magnetised outward for even ``i``, inward for odd ``i`` (radially or, with
-    ``pattern="parallel"``, along its centre line).
+    ``pattern="parallel"``, along its centre line). The radii, ``pattern`` and ``material``
+    are checked by :class:`Magnet`.
     """
     n_pole_pairs = check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
     check_number("pole_arc (fraction of the pole pitch)", pole_arc, at_most=1.0)
-    check_number("r_in (m)", r_in, allow_zero=True)
-    check_number("r_out (m)", r_out)
     check_number("offset (rad)", offset, positive=False)
-    if material is not None:
-        check_instance("material", material, MagnetMaterial)
-    if n_pole_pairs < 1 or int(n_pole_pairs) != n_pole_pairs:
-        raise ValueError(f"n_pole_pairs must be a positive integer, got {n_pole_pairs}")
-    if not 0.0 < pole_arc <= 1.0:
-        raise ValueError(f"pole_arc is a fraction of the pole pitch in (0, 1], got {pole_arc}")
-    mat = material if material is not None else magnet_42h()
+    return _pole_ring(n_pole_pairs, pole_arc, r_in, r_out, offset, pattern,
+                      material if material is not None else magnet_42h())
+
+
+def _pole_ring(n_pole_pairs: int, pole_arc: float, r_in: float, r_out: float, offset: float,
+               pattern: str, material: MagnetMaterial) -> tuple[Magnet, ...]:
+    """:func:`pole_magnets` of checked arguments."""
     pitch = np.pi / n_pole_pairs
     return tuple(
         Magnet(offset + i * pitch, pole_arc * pitch, r_in, r_out, np.pi * (i % 2), pattern,
-               0.0, mat)
+               0.0, material)
         for i in range(2 * n_pole_pairs)
     )
 
@@ -277,14 +264,6 @@ def halbach_magnets(
     ``(1 - p) t_i`` (``outward``: the strong field is outside the ring, as a spring's rotor
     needs) or ``(1 + p) t_i`` (inside), ``p = n_pole_pairs``; the segments fill the ring.
     """
-    n_pole_pairs = check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
-    segments_per_pole = check_integer("segments_per_pole", segments_per_pole, low=1, high=1000)
-    check_number("r_in (m)", r_in, allow_zero=True)
-    check_number("r_out (m)", r_out)
-    check_bool("outward", outward)
-    check_number("offset (rad)", offset, positive=False)
-    if material is not None:
-        check_instance("material", material, MagnetMaterial)
     n = 2 * n_pole_pairs * segments_per_pole
     mat = material if material is not None else magnet_42h()
     p = -n_pole_pairs if outward else n_pole_pairs
@@ -310,18 +289,16 @@ def reference_spring(
     ring 31-50 mm (magnets 31-37 mm, back iron 37-50 mm). ``iron=None`` makes it ironless
     (air instead of iron). ``sunk=True`` sinks the magnets into the back irons: the iron
     then fills the ring up to the air gap between the magnets (iron pole shoes, as in the
-    paper's prototype, Sec. 4.2).
+    paper's prototype, Sec. 4.2). ``iron`` is checked by :class:`Part`.
     """
-    if iron is not None:
-        check_instance("iron", iron, (LinearMaterial, BHCurve))
     n_pole_pairs = check_integer("n_pole_pairs", n_pole_pairs, low=1, high=1000)
     check_number("pole_arc (fraction of the pole pitch)", pole_arc, at_most=1.0)
     if magnet is not None:
         check_instance("magnet", magnet, MagnetMaterial)
     check_bool("sunk", sunk)
     mat = magnet if magnet is not None else magnet_42h()
-    rot_mag = pole_magnets(n_pole_pairs, pole_arc, 0.024, 0.030, 0.0, "radial", mat)
-    sta_mag = pole_magnets(n_pole_pairs, pole_arc, 0.031, 0.037, 0.0, "radial", mat)
+    rot_mag = _pole_ring(n_pole_pairs, pole_arc, 0.024, 0.030, 0.0, "radial", mat)
+    sta_mag = _pole_ring(n_pole_pairs, pole_arc, 0.031, 0.037, 0.0, "radial", mat)
     if iron is None:
         rotor = Part(0.010, 0.030, rot_mag)
         stator = Part(0.031, 0.050, sta_mag)
@@ -331,14 +308,3 @@ def reference_spring(
     return SpringGeometry(rotor, stator)
 
 
-__all__ = [
-    "AIR",
-    "Magnet",
-    "unique_radii",
-    "Part",
-    "SpringGeometry",
-    "halbach_magnets",
-    "magnet_42h",
-    "pole_magnets",
-    "reference_spring",
-]

@@ -25,29 +25,30 @@ Lengths m, angles rad, torques N m (2D: N m/m).
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from types import ModuleType
 
 import numpy as np
 
-from ..core.checks import check_instance, check_integer, check_number, check_vector
 from .exact import exact_solution, exact_torque
 from .geometry import Magnet, Part, SpringGeometry
 from .materials import MU0
 
-__all__ = ["EndEffect", "end_effect", "ironless_2d", "segments", "torque_3d"]
+
+def _magpylib() -> ModuleType:
+    """The magpylib module (an optional extra)."""
+    try:
+        import magpylib
+    except ImportError as exc:  # an optional extra
+        raise ImportError('the 3D cross-check needs magpylib: pip install "ams[magnets3d]"'
+                          ) from exc
+    return magpylib
 
 
 def segments(magnet: Magnet, length: float, n_sub: int = 8) -> list:
     """magpylib ``CylinderSegment`` pieces of ``magnet`` (height ``length``, m): its arc cut
     into ``n_sub`` pieces, each polarised (T) along the magnetisation at its centre angle."""
-    check_instance("magnet", magnet, Magnet)
-    check_number("axial length (m)", length, at_most=10.0)
-    n_sub = check_integer("n_sub", n_sub, low=1, high=1000)
-    import magpylib as magpy
+    magpy = _magpylib()
 
-    if not (np.isfinite(length) and length > 0):
-        raise ValueError(f"axial length must be > 0 m, got {length}")
-    if int(n_sub) != n_sub or n_sub < 1:
-        raise ValueError(f"n_sub must be an integer >= 1, got {n_sub}")
     lo = magnet.center - 0.5 * magnet.arc
     edges = lo + magnet.arc * np.arange(n_sub + 1) / n_sub
     out = []
@@ -65,7 +66,8 @@ def _gauss(a: float, b: float, n: int) -> tuple[np.ndarray, np.ndarray]:
     return 0.5 * (a + b) + 0.5 * (b - a) * x, 0.5 * (b - a) * w
 
 
-def _charges(magnet: Magnet, length: float, n_sub: int, n_q: int, n_z: int):
+def _charges(magnet: Magnet, length: float, n_sub: int, n_q: int,
+             n_z: int) -> tuple[np.ndarray, np.ndarray]:
     """Surface-charge quadrature of the magnet's homogeneous pieces: points (m), charge
     weights ``sigma dA`` (A m, ``sigma = J.n / mu0``)."""
     lo = magnet.center - 0.5 * magnet.arc
@@ -105,12 +107,7 @@ def torque_3d(geometry: SpringGeometry, angles: np.ndarray, length: float, n_sub
     ``T_z = sum sigma dA (r x B)_z`` with ``sigma = J.n / mu0`` (the charge picture of a
     rigid magnet; it contains the ``m x B`` couple). Quadrature: ``n_q`` Gauss points per
     piece and face direction, ``4 n_z`` along the height (denser near the end faces)."""
-    check_instance("geometry", geometry, SpringGeometry)
-    angles = check_vector("angles (rad)", angles)
-    check_number("axial length (m)", length, at_most=10.0)
-    for name, value in (("n_sub", n_sub), ("n_q", n_q), ("n_z", n_z)):
-        check_integer(name, value, low=1, high=100)
-    import magpylib as magpy
+    magpy = _magpylib()
 
     sta = [s for m in geometry.stator.magnets for s in segments(m, length, n_sub)]
     coll = magpy.Collection(*sta)
@@ -134,13 +131,6 @@ def ironless_2d(geometry: SpringGeometry, angles: np.ndarray, r_far: float = 1.0
     """2D torque (N m/m) of the geometry's magnets alone (no iron, ``mu_r = 1``) at rotor
     ``angles`` (rad): the exact solution with the boundary circles at ``r_far`` (m) and
     at ``1/r_far`` of the rotor's magnet radius, far from the magnets (free space)."""
-    check_instance("geometry", geometry, SpringGeometry)
-    angles = check_vector("angles (rad)", angles)
-    check_number("r_far (m)", r_far, at_most=1e3)
-    if r_far <= geometry.stator.r_out:
-        raise ValueError(f"r_far must lie outside the spring ({geometry.stator.r_out} m), got "
-                         f"{r_far!r}")
-    n_harmonics = check_integer("n_harmonics", n_harmonics, low=1, high=10**5)
     rot, sta = geometry.rotor, geometry.stator
     r_min = min(m.r_in for m in rot.magnets)
     bare = SpringGeometry(Part(r_min / 10.0, rot.r_out, _vacuum_magnets(rot)),
@@ -165,11 +155,10 @@ class EndEffect:
 
 
 def fit_factor(t3d: np.ndarray, t2d_scaled: np.ndarray) -> float:
-    """Least-squares factor ``f`` (-) with ``t3d ~ f * t2d_scaled`` (both N m)."""
-    t3d = check_vector("t3d (N m)", t3d)
-    t2d_scaled = check_vector("t2d_scaled (N m)", t2d_scaled, size=t3d.size)
-    if not np.any(t2d_scaled):
-        raise ValueError("t2d_scaled must not be all zero (it scales the fit)")
+    """Least-squares factor ``f`` (-) with ``t3d ~ f * t2d_scaled`` (both N m; ``t2d_scaled``
+    not all zero)."""
+    t3d = np.asarray(t3d, dtype=float)
+    t2d_scaled = np.asarray(t2d_scaled, dtype=float)
     return float(np.dot(t3d, t2d_scaled) / np.dot(t2d_scaled, t2d_scaled))
 
 
@@ -177,11 +166,6 @@ def end_effect(geometry: SpringGeometry, length: float, angles: np.ndarray,
                long_factor: float = 100.0, n_sub: int = 8) -> EndEffect:
     """The end-effect factor of ``geometry`` at axial ``length`` (m), over rotor ``angles``
     (rad), with the long-spring check at ``long_factor * length`` (first angle only)."""
-    check_instance("geometry", geometry, SpringGeometry)
-    check_number("axial length (m)", length, at_most=10.0)
-    angles = check_vector("angles (rad)", angles)
-    check_number("long_factor (-)", long_factor, at_most=1e4)
-    n_sub = check_integer("n_sub", n_sub, low=1, high=1000)
     angles = np.asarray(angles, dtype=float)
     t2d = ironless_2d(geometry, angles)
     t3d = torque_3d(geometry, angles, length, n_sub)
@@ -191,4 +175,4 @@ def end_effect(geometry: SpringGeometry, length: float, angles: np.ndarray,
                      float(long_l), t_long)
 
 
-__all__ += ["fit_factor"]
+

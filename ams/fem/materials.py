@@ -29,12 +29,6 @@ from scipy.interpolate import PchipInterpolator
 from ..core.checks import check_instance, check_number, check_vector
 from ..core.params import DATA
 
-__all__ = [
-    "AIR", "MATERIALS", "MU0", "MU0_UNDERSHOOT", "BHCurve", "LinearMaterial",
-    "MagnetMaterial", "Reluctivity", "linear_iron", "load_bh_curve", "load_magnet",
-    "reluctivity",
-]
-
 MU0 = 4e-7 * np.pi  # vacuum permeability, H/m (the classical value; FEMM uses the same)
 MATERIALS = DATA / "materials"
 #: Largest relative undershoot of the interpolated slope dB/dH below mu0 that is accepted.
@@ -51,8 +45,6 @@ class LinearMaterial:
     def __post_init__(self) -> None:
         check_instance("name", self.name, str)
         check_number("mu_r (-)", self.mu_r)
-        if not np.isfinite(self.mu_r) or self.mu_r <= 0:
-            raise ValueError(f"material {self.name!r}: non-positive permeability mu_r={self.mu_r}")
 
 
 @dataclass(frozen=True)
@@ -65,17 +57,13 @@ class MagnetMaterial:
     source: str = ""
 
     def __post_init__(self) -> None:
-        check_instance("name", self.name, str)
+        for name in ("name", "source"):
+            check_instance(name, getattr(self, name), str)
         check_number("br (remanence, T)", self.br, allow_zero=True)
         if self.br > 3.0:
             raise ValueError(f"br (remanence) = {self.br!r} is not in tesla (no magnet "
                              "exceeds 3 T)")
         check_number("mu_r (-)", self.mu_r)
-        check_instance("source", self.source, str)
-        if not np.isfinite(self.mu_r) or self.mu_r <= 0:
-            raise ValueError(f"magnet {self.name!r}: non-positive permeability mu_r={self.mu_r}")
-        if not np.isfinite(self.br) or self.br < 0:
-            raise ValueError(f"magnet {self.name!r}: remanence must be >= 0 T, got {self.br}")
 
 
 @dataclass(frozen=True)
@@ -92,14 +80,10 @@ class BHCurve:
     source: str = ""
 
     def __post_init__(self) -> None:
-        check_instance("name", self.name, str)
+        for name in ("name", "source"):
+            check_instance(name, getattr(self, name), str)
         b = check_vector("b (T)", self.b, min_size=3, non_negative=True)
-        check_vector("h (A/m)", self.h, size=b.size, non_negative=True)
-        check_instance("source", self.source, str)
-        b = np.asarray(self.b, dtype=float)
-        h = np.asarray(self.h, dtype=float)
-        if b.ndim != 1 or b.shape != h.shape or b.size < 3:
-            raise ValueError(f"B-H curve {self.name!r}: need >= 3 matching (B, H) points")
+        h = check_vector("h (A/m)", self.h, size=b.size, non_negative=True)
         if b[0] != 0.0 or h[0] != 0.0:
             raise ValueError(f"B-H curve {self.name!r}: the first point must be (0, 0)")
         if np.any(np.diff(b) <= 0) or np.any(np.diff(h) <= 0):
@@ -160,7 +144,7 @@ def _read_csv(lines: list[str], path: Path | str = "<csv>") -> np.ndarray:
     """Rows ``B, H`` of a B-H CSV file. Blank and '#' lines are skipped; the first other line
     may be a header (it has no number); any later row that is not two finite numbers raises
     ``ValueError`` naming the file, the line number and the line."""
-    rows = []
+    rows: list[list[float]] = []
     header_seen = False
     for no, raw in enumerate(lines, start=1):
         ln = raw.strip()
@@ -266,7 +250,6 @@ def reluctivity(curve: BHCurve) -> Reluctivity:
     :data:`MU0_UNDERSHOOT` below ``mu0`` raises ``ValueError``. (The table's own secant slopes
     are checked strictly by :class:`BHCurve`.)
     """
-    check_instance("curve", curve, BHCurve)
     b = np.asarray(curve.b, dtype=float)
     h = np.asarray(curve.h, dtype=float)
     pchip = PchipInterpolator(np.concatenate([-b[:0:-1], b]), np.concatenate([-h[:0:-1], h]))

@@ -24,10 +24,6 @@ import numpy as np
 from ..core.checks import check_instance, check_integer, check_number
 from .geometry import TWO_PI, Part, SpringGeometry
 
-__all__ = [
-    "MeshSpec", "PolarMesh", "build_mesh", "global_xy", "rotation_steps", "triangles",
-]
-
 AIR, IRON, MAGNET = 0, 1, 2  # region codes of the triangles
 ROTOR, STATOR, BAND = 0, 1, 2  # side codes of the triangles
 
@@ -44,18 +40,10 @@ class MeshSpec:
     n_gap: int = 4
 
     def __post_init__(self) -> None:
-        check_integer("n_theta", self.n_theta, low=12, high=10**5)
+        for name, low, high in (("n_theta", 12, 10**5), ("n_gap", 3, 1000)):
+            check_integer(name, getattr(self, name), low=low, high=high)
         check_number("h_r (m)", self.h_r)
         check_number("grading (m per m)", self.grading, allow_zero=True)
-        check_integer("n_gap", self.n_gap, low=3, high=1000)
-        if int(self.n_theta) != self.n_theta or self.n_theta < 12:
-            raise ValueError(f"n_theta must be an integer >= 12, got {self.n_theta}")
-        if not self.h_r > 0:
-            raise ValueError(f"radial element size h_r must be > 0 m, got {self.h_r}")
-        if self.grading < 0:
-            raise ValueError(f"grading must be >= 0, got {self.grading}")
-        if int(self.n_gap) != self.n_gap or self.n_gap < 3:
-            raise ValueError(f"n_gap must be an integer >= 3, got {self.n_gap}")
 
     def refined(self, factor: int) -> MeshSpec:
         """The spec with every cell split ``factor`` times in both directions."""
@@ -124,8 +112,6 @@ def rotation_steps(mesh: PolarMesh, angle: float) -> int:
     Raises ``ValueError`` if ``angle`` is not a multiple of ``2 pi / n_theta`` (to 1e-9 of
     a cell): the sliding band represents only those angles exactly.
     """
-    check_instance("mesh", mesh, PolarMesh)
-    check_number("angle (rad)", angle, positive=False)
     steps = float(angle) / mesh.cell_angle
     k = round(steps)
     if not np.isfinite(steps) or abs(steps - k) > 1e-9 * max(1.0, abs(steps)):
@@ -139,8 +125,6 @@ def rotation_steps(mesh: PolarMesh, angle: float) -> int:
 
 def triangles(mesh: PolarMesh, k: int) -> np.ndarray:
     """Triangle node ids with the rotor turned by ``k`` cells: the band's rotor nodes shift."""
-    check_instance("mesh", mesh, PolarMesh)
-    k = check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     tri = mesh.tri.copy()
     n = mesh.n_theta
     band = mesh.side == BAND
@@ -154,8 +138,6 @@ def triangles(mesh: PolarMesh, k: int) -> np.ndarray:
 
 def global_xy(mesh: PolarMesh, k: int) -> np.ndarray:
     """Node coordinates (m) in the global frame with the rotor turned by ``k`` cells."""
-    check_instance("mesh", mesh, PolarMesh)
-    k = check_integer("k (rotation steps)", k, low=-10**9, high=10**9)
     xy = mesh.xy.copy()
     nr = mesh.n_rotor_rings * mesh.n_theta
     a = k * mesh.cell_angle
@@ -204,7 +186,8 @@ def _angular_offsets(part: Part, n: int) -> np.ndarray:
     return delta
 
 
-def _classify(part: Part, r_mid: float, th_mid: np.ndarray, mag_offset: int):
+def _classify(part: Part, r_mid: float, th_mid: np.ndarray,
+              mag_offset: int) -> tuple[np.ndarray, np.ndarray]:
     """Region codes and magnet ids of one layer of quads of ``part`` (centres given)."""
     region = np.full(th_mid.shape, AIR, dtype=np.int8)
     mag = np.full(th_mid.shape, -1, dtype=np.int32)
@@ -226,7 +209,12 @@ def build_mesh(geometry: SpringGeometry, spec: MeshSpec | None = None) -> PolarM
     check_instance("geometry", geometry, SpringGeometry)
     if spec is not None:
         check_instance("spec", spec, MeshSpec)
-    spec = spec if spec is not None else MeshSpec()
+    return mesh_geometry(geometry, spec if spec is not None else MeshSpec())
+
+
+def mesh_geometry(geometry: SpringGeometry, spec: MeshSpec) -> PolarMesh:
+    """:func:`build_mesh` of a validated ``geometry`` and ``spec`` (the package's own call,
+    e.g. the design loop's): the same mesh, without the argument checks."""
     n = spec.n_theta
     rot, sta = geometry.rotor, geometry.stator
     g1, g2 = geometry.gap

@@ -22,14 +22,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from ..core.checks import check_finite, check_instance, check_integer, check_number
+from ..core.checks import check_instance
 from . import assemble, factor
 from .materials import MU0, BHCurve, LinearMaterial, Reluctivity, reluctivity
 from .mesh import BAND, IRON, MAGNET, PolarMesh, rotation_steps, triangles
-
-__all__ = [
-    "ConvergenceError", "Model", "Solution", "prepare", "solve", "to_dofs",
-]
 
 
 class ConvergenceError(RuntimeError):
@@ -65,9 +61,9 @@ class Model:
     fixed_pattern: assemble.Pattern
     curves: list[Reluctivity]
     curve_id: np.ndarray  # per triangle: index into curves, -1 if linear
-    k_linear: sp.csr_matrix | None = None
-    iron: np.ndarray | None = None  # ids of the nonlinear (B-H curve) triangles
-    ke_linear: np.ndarray | None = None  # nu * kloc, zero on the nonlinear triangles
+    k_linear: sp.csr_matrix  # the fixed parts' matrix of the linear elements
+    iron: np.ndarray  # ids of the nonlinear (B-H curve) triangles
+    ke_linear: np.ndarray  # nu * kloc, zero on the nonlinear triangles
     _band_cache: dict = field(default_factory=dict)
     _factors: factor.FactorCache = field(default_factory=factor.new_cache)
 
@@ -91,7 +87,8 @@ class Solution:
     factorisations: int = 1
 
 
-def _element_materials(mesh: PolarMesh):
+def _element_materials(mesh: PolarMesh
+                       ) -> tuple[np.ndarray, np.ndarray, list[Reluctivity], np.ndarray]:
     geom = mesh.geometry
     magnets = geom.magnets()
     n = mesh.tri.shape[0]
@@ -132,6 +129,12 @@ def _element_materials(mesh: PolarMesh):
 def prepare(mesh: PolarMesh) -> Model:
     """Element geometry, materials, magnet loads and the fixed sparsity pattern of ``mesh``."""
     check_instance("mesh", mesh, PolarMesh)
+    return field_model(mesh)
+
+
+def field_model(mesh: PolarMesh) -> Model:
+    """:func:`prepare` of a validated ``mesh`` (the package's own call, e.g. the design
+    loop's): the same model, without the argument check."""
     area, grad = assemble.gradients(mesh.xy, mesh.tri)
     kloc = assemble.local_stiffness(area, grad)
     nu, br, curves, curve_id = _element_materials(mesh)
@@ -144,13 +147,12 @@ def prepare(mesh: PolarMesh) -> Model:
     f = assemble.scatter(dof[mesh.tri], fe, n_dof)
     fixed = np.flatnonzero(mesh.side != BAND)
     band = np.flatnonzero(mesh.side == BAND)
-    model = Model(mesh, area, grad, kloc, nu, br, f, dof, n_dof, fixed, band,
-                  assemble.pattern(dof[mesh.tri[fixed]], n_dof), curves, curve_id)
+    fixed_pattern = assemble.pattern(dof[mesh.tri[fixed]], n_dof)
     lin = np.where(np.isnan(nu), 0.0, nu)
-    model.ke_linear = lin[:, None, None] * kloc
-    model.k_linear = model.fixed_pattern.matrix(model.ke_linear[fixed])
-    model.iron = np.flatnonzero(curve_id >= 0)
-    return model
+    ke_linear = lin[:, None, None] * kloc
+    return Model(mesh, area, grad, kloc, nu, br, f, dof, n_dof, fixed, band, fixed_pattern,
+                 curves, curve_id, fixed_pattern.matrix(ke_linear[fixed]),
+                 np.flatnonzero(curve_id >= 0), ke_linear)
 
 
 def _band_matrix(model: Model, k: int) -> tuple[sp.csr_matrix, np.ndarray]:
@@ -180,7 +182,8 @@ def _factor(model: Model, k: int, ke_iron: np.ndarray) -> factor.Factor:
     return factor.factorise(model._factors, model.mesh, model.dof, model.n_dof, k, ke)
 
 
-def _nonlinear_state(model: Model, a_nodes: np.ndarray):
+def _nonlinear_state(model: Model,
+                     a_nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``nu`` and ``dnu/db2`` of every nonlinear element and its ``grad A`` at nodal values."""
     ir = model.iron
     g = np.einsum("eki,ei->ek", model.grad[ir], a_nodes[model.mesh.tri[ir]])  # (n, 2)
@@ -194,7 +197,8 @@ def _nonlinear_state(model: Model, a_nodes: np.ndarray):
 
 
 def _residual(model: Model, a_nodes: np.ndarray, lin_mat: sp.csr_matrix,
-              state=None) -> tuple[np.ndarray, tuple]:
+              state: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+              ) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Residual ``K(nu(a)) a - f`` on the free dofs (A), and the nonlinear elements' state;
     ``lin_mat`` is the matrix of all linear elements at this angle (band included)."""
     nu, dnu, g = state if state is not None else _nonlinear_state(model, a_nodes)
@@ -207,11 +211,6 @@ def _residual(model: Model, a_nodes: np.ndarray, lin_mat: sp.csr_matrix,
 
 def to_dofs(model: Model, a_nodes: np.ndarray) -> np.ndarray:
     """Nodal values (node order) -> the vector of free unknowns (the solver's order)."""
-    check_instance("model", model, Model)
-    a_nodes = check_finite("a_nodes (Wb/m)", a_nodes)
-    if a_nodes.shape != (model.mesh.xy.shape[0],):
-        raise ValueError(f"a_nodes must have the mesh's {model.mesh.xy.shape[0]} nodes, got "
-                         f"{a_nodes.shape}")
     x = np.empty(model.n_dof)
     free = model.dof >= 0
     x[model.dof[free]] = a_nodes[free]
@@ -240,12 +239,6 @@ def solve(
     line search halves the step until the residual decreases. Raises
     :class:`ConvergenceError` (with the residual history) after ``max_iter`` iterations.
     """
-    check_instance("model", model, Model)
-    check_number("angle (rad)", angle, positive=False)
-    if a0 is not None:
-        a0 = check_finite("a0 (Wb/m)", a0)
-    check_number("tol (-)", tol)
-    max_iter = check_integer("max_iter", max_iter, low=1, high=10**4)
     mesh = model.mesh
     k = rotation_steps(mesh, angle)
     band_mat, _ = _band_matrix(model, k)

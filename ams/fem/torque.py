@@ -26,7 +26,7 @@ import numpy as np
 from ..core.checks import check_bool, check_finite, check_instance, check_integer, check_number
 from .fields import grad_a
 from .materials import MU0
-from .mesh import rotation_steps
+from .mesh import PolarMesh, rotation_steps
 from .solver import Model, Solution, solve
 
 
@@ -36,9 +36,7 @@ def scale_to_length(torque_per_m: np.ndarray | float, length: float) -> np.ndarr
     The paper's ``T_spring = l * T_FEM`` (Eq. 11), 2D end effects neglected.
     """
     torque_per_m = check_finite("torque_per_m (N m/m)", torque_per_m)
-    check_number("length (m)", length, allow_zero=True)
-    if not np.isfinite(length) or length <= 0:
-        raise ValueError(f"axial length must be > 0 m, got {length}")
+    check_number("axial length (m)", length)
     return np.asarray(torque_per_m) * length
 
 
@@ -48,15 +46,22 @@ def arkkio(model: Model, sol: Solution, layers: np.ndarray | None = None) -> flo
     ``layers`` must be contiguous layer ids inside the gap. The integrand ``r B_r B_theta``
     is averaged over the three edge midpoints of each triangle.
     """
-    check_instance("model", model, Model)
-    check_instance("sol", sol, Solution)
-    mesh = model.mesh
-    gap = mesh.gap_layers()
-    layers = gap if layers is None else np.asarray(layers)
+    for name, value, kind in (("model", model, Model), ("sol", sol, Solution)):
+        check_instance(name, value, kind)
+    gap = model.mesh.gap_layers()
+    if layers is None:
+        return _arkkio(model, sol, gap)
+    layers = np.asarray(layers)
     if layers.size == 0 or layers.dtype.kind not in "iu":
         raise ValueError(f"layers must be air-gap layer numbers {gap.tolist()}, got {layers!r}")
     if not np.all(np.isin(layers, gap)) or np.any(np.diff(np.sort(layers)) != 1):
         raise ValueError(f"Arkkio layers must be contiguous air-gap layers {gap.tolist()}")
+    return _arkkio(model, sol, layers)
+
+
+def _arkkio(model: Model, sol: Solution, layers: np.ndarray) -> float:
+    """:func:`arkkio` over checked, contiguous air-gap ``layers``."""
+    mesh = model.mesh
     sel = np.isin(mesh.layer, layers)
     g = grad_a(model, sol)[sel]
     bx, by = g[:, 1], -g[:, 0]
@@ -77,30 +82,40 @@ def maxwell(model: Model, sol: Solution, radius: float, n_points: int | None = N
     ``radius`` must lie strictly inside a gap layer (not on a node ring, where ``B`` jumps).
     ``n_points`` samples (default ``8 n_theta``) integrate the piecewise-constant field.
     """
-    check_instance("model", model, Model)
-    check_instance("sol", sol, Solution)
+    for name, value, kind in (("model", model, Model), ("sol", sol, Solution)):
+        check_instance(name, value, kind)
     check_number("radius (m)", radius)
     if n_points is not None:
         n_points = check_integer("n_points", n_points, low=3, high=10**6)
     mesh = model.mesh
     gap = mesh.gap_layers()
-    ell = int(np.searchsorted(mesh.radii, radius)) - 1
-    if ell not in gap or np.min(np.abs(mesh.radii - radius)) < 1e-9:
+    if _gap_layer(mesh, radius) not in gap or np.min(np.abs(mesh.radii - radius)) < 1e-9:
         raise ValueError(
             f"Maxwell circle radius {radius} m must lie strictly inside an air-gap layer "
             f"({mesh.radii[gap[0]]}..{mesh.radii[gap[-1] + 1]} m, not on a node ring)")
+    return _maxwell(model, sol, radius, n_points if n_points is not None else 8 * mesh.n_theta)
+
+
+def _gap_layer(mesh: PolarMesh, radius: float) -> int:
+    """The layer whose rings enclose ``radius`` (m)."""
+    return int(np.searchsorted(mesh.radii, radius)) - 1
+
+
+def _maxwell(model: Model, sol: Solution, radius: float, m: int) -> float:
+    """:func:`maxwell` on a checked circle inside the air gap, with ``m`` samples."""
+    mesh = model.mesh
+    ell = _gap_layer(mesh, radius)
     n = mesh.n_theta
-    m = n_points if n_points is not None else 8 * n
     phi = (np.arange(m) + 0.5) * (2 * np.pi / m)
     shift = sol.k * mesh.cell_angle if ell < mesh.band_layer else 0.0
     th = np.mod(phi - shift, 2 * np.pi)
     pts = radius * np.stack([np.cos(th), np.sin(th)], axis=1)
     j0 = np.floor(th / mesh.cell_angle).astype(np.int64)
-    cand = []
+    near = []
     for dj in (-1, 0, 1):
         q = ell * n + np.mod(j0 + dj, n)
-        cand += [2 * q, 2 * q + 1]
-    cand = np.stack(cand, axis=1)  # (m, 6) triangle ids
+        near += [2 * q, 2 * q + 1]
+    cand = np.stack(near, axis=1)  # (m, 6) triangle ids
     p = mesh.xy[mesh.tri[cand]]  # (m, 6, 3, 2)
     bary = _barycentric(p, pts[:, None, :])
     best = cand[np.arange(m), np.argmax(bary.min(axis=2), axis=1)]
@@ -144,13 +159,21 @@ def torque_curve(model: Model, angles: np.ndarray, tol: float = 1e-6,
     check_instance("model", model, Model)
     angles = check_finite("angles (rad)", angles)
     check_number("tol (-)", tol)
-    check_bool("progress", progress)
-    check_bool("with_maxwell", with_maxwell)
+    for name, value in (("progress", progress), ("with_maxwell", with_maxwell)):
+        check_bool(name, value)
+    for th in angles:
+        rotation_steps(model.mesh, float(th))  # fail fast on an unrepresentable angle
+    return torque_sweep(model, angles, tol, progress, with_maxwell)
+
+
+def torque_sweep(model: Model, angles: np.ndarray, tol: float = 1e-6, progress: bool = False,
+                 with_maxwell: bool = True) -> TorqueCurve:
+    """:func:`torque_curve` of validated arguments (the package's own call, e.g. the design
+    loop's): rotor ``angles`` (rad) on the mesh's grid, Newton tolerance ``tol`` (-); the
+    same curve, without the argument checks."""
     from tqdm import tqdm
 
     angles = np.asarray(angles, dtype=float)
-    for th in angles:
-        rotation_steps(model.mesh, float(th))  # fail fast on an unrepresentable angle
     mesh = model.mesh
     gap = mesh.gap_layers()
     band = mesh.band_layer
@@ -163,12 +186,11 @@ def torque_curve(model: Model, angles: np.ndarray, tol: float = 1e-6,
         t0 = time.perf_counter()
         sol = solve(model, float(th), a0=a, tol=tol)
         a = sol.a if model.nonlinear else None
-        t.append(arkkio(model, sol))
+        t.append(_arkkio(model, sol, gap))
         secs.append(time.perf_counter() - t0)
-        mx.append(maxwell(model, sol, r_mid) if with_maxwell else np.nan)
+        mx.append(_maxwell(model, sol, r_mid, 8 * mesh.n_theta) if with_maxwell else np.nan)
         its.append(sol.iterations)
     return TorqueCurve(angles, np.asarray(t), np.asarray(mx), np.asarray(its),
                        np.asarray(secs))
 
 
-__all__ = ["TorqueCurve", "arkkio", "maxwell", "scale_to_length", "torque_curve"]

@@ -8,13 +8,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Arc, FancyBboxPatch, Rectangle
 
-from ..core.checks import ArgumentTypeError, check_instance, check_integer, check_number
 from ..core.params import Linkage
 from ..drivetrain import linkage
 from .plots import COLORS
-
-__all__ = ["CASE_COLORS", "adaptive_spring_sketch", "four_bar", "model_blocks", "rig_traces",
-           "spring_outlines", "toolchain"]
 
 
 def _mid(p, q):
@@ -27,10 +23,6 @@ def four_bar(ax: plt.Axes, link: Linkage, theta_init: float, branch: int = 1,
     O2-O4, counter-clockwise) on ``branch`` (+1: rocker pin above the ground line), with the
     joints, the link lengths, the angle and where motor, spring and load sit (Figure 4);
     ``ghosts`` further positions over one crank turn in light grey."""
-    check_instance("link", link, Linkage)
-    check_number("theta_init (rad)", theta_init, positive=False)
-    ghosts = check_integer("ghosts", ghosts, 0, 360)
-    branch = check_integer("branch", branch, -1, 1)
     for th in theta_init + np.linspace(0, 2 * np.pi, ghosts + 1)[1:-1] if ghosts else ():
         g = linkage.joint_positions(th, link, branch)
         ax.plot([1e3 * float(g[k][0]) for k in ("O2", "A", "B", "O4")],
@@ -79,8 +71,6 @@ def four_bar(ax: plt.Axes, link: Linkage, theta_init: float, branch: int = 1,
 def adaptive_spring_sketch(ax: plt.Axes, phi1: float = 0.3, phi2: float = -0.3) -> None:
     """Sketch of the adaptive spring (Figure 2, bottom): two rotor-stator pairs in series on
     one shaft; each stator can turn (by ``phi1``, ``phi2``, rad) and is held by a brake."""
-    check_number("phi1 (rad)", phi1, positive=False)
-    check_number("phi2 (rad)", phi2, positive=False)
     ax.set_axis_off()
     ax.plot([0, 10], [0, 0], color="0.3", lw=6, solid_capstyle="butt", zorder=1)
     ax.text(8.3, 0.35, "shaft θ\n(crank axle)", fontsize=9)
@@ -104,10 +94,6 @@ def spring_outlines(ax: plt.Axes, geometry, angle: float = 0.0, scale: float = 1
                     color: str = "w") -> None:
     """Outline the rings, back irons and magnets of an ``ams.fem`` spring geometry on
     ``ax`` (coordinates in m times ``scale``), the rotor turned by ``angle`` (rad)."""
-    check_number("angle (rad)", angle, positive=False)
-    check_number("scale", scale)
-    if not (hasattr(geometry, "rotor") and hasattr(geometry, "stator")):
-        raise ArgumentTypeError(f"geometry must be an ams.fem spring geometry, got {geometry!r}")
     t = np.linspace(0, 2 * np.pi, 361)
     for part, turn in ((geometry.rotor, angle), (geometry.stator, 0.0)):
         radii = {part.r_in, part.r_out}

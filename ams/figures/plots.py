@@ -9,12 +9,6 @@ import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..core.checks import ArgumentTypeError, check_choice, check_finite, check_number
-
-__all__ = [
-    "COLORS", "mark_equilibria", "radian_ticks", "table", "use_style",
-]
-
 #: Colours for "paper" (grey), "ours without spring" and "ours with spring".
 COLORS = {"paper": "0.55", "none": "#1f77b4", "spring": "#d62728", "aux": "#2ca02c"}
 
@@ -39,13 +33,6 @@ def use_style() -> None:
 def radian_ticks(ax: plt.Axes, lo: float = 0.0, hi: float = 2 * np.pi, step: float = np.pi / 2,
                  axis: str = "x") -> None:
     """Label an angle axis (rad) in multiples of pi."""
-    lo = check_number("lo (rad)", lo, positive=False)
-    hi = check_number("hi (rad)", hi, positive=False)
-    step = check_number("step (rad)", step)
-    check_choice("axis", axis, ("x", "y"))
-    if not 0 <= (hi - lo) / step <= 1000:
-        raise ValueError(f"need lo <= hi and at most 1000 ticks, got lo = {lo!r}, hi = {hi!r}, "
-                         f"step = {step!r}")
     ticks = np.arange(lo, hi + 1e-9, step)
 
     def label(t: float) -> str:
@@ -65,10 +52,7 @@ def radian_ticks(ax: plt.Axes, lo: float = 0.0, hi: float = 2 * np.pi, step: flo
 def mark_equilibria(ax: plt.Axes, theta: np.ndarray, torque: np.ndarray) -> None:
     """Mark the zeros of a spring torque: stable (dT/dtheta < 0, filled) and unstable
     (dT/dtheta > 0, open) equilibria, including zeros at the ends of the range."""
-    theta, torque = check_finite("theta (rad)", theta), check_finite("torque (N m)", torque)
-    if theta.ndim != 1 or theta.shape != torque.shape or theta.size < 2:
-        raise ValueError(f"theta and torque must be 1-D of the same length >= 2, got "
-                         f"{theta.shape}, {torque.shape}")
+    theta, torque = np.asarray(theta, dtype=float), np.asarray(torque, dtype=float)
     tiny = 1e-9 * np.max(np.abs(torque))
     slope = np.gradient(torque, theta)
     points = [(theta[i], slope[i]) for i in np.flatnonzero(np.abs(torque) <= tiny)]
@@ -82,11 +66,6 @@ def mark_equilibria(ax: plt.Axes, theta: np.ndarray, torque: np.ndarray) -> None
 
 def table(rows: Sequence[Sequence], header: Sequence[str]) -> str:
     """A Markdown table (for ``IPython.display.Markdown``)."""
-    for name, value in (("rows", rows), ("header", header)):
-        if isinstance(value, str) or not isinstance(value, Sequence):
-            raise ArgumentTypeError(f"{name} must be a sequence, got {value!r}")
-    if any(isinstance(r, str) or not isinstance(r, Sequence) for r in rows):
-        raise ArgumentTypeError(f"rows must be a sequence of sequences, got {rows!r}")
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(str(x) for x in row) + " |" for row in rows]
     return "\n".join(lines)

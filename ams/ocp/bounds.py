@@ -6,41 +6,17 @@ Speed bounds are functions of time (variable bounds on omega_k) or of crank angl
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
 
-from ..core import backend as bk
-from ..core.checks import check_finite, check_instance, check_number
+from ..core.checks import check_choice, check_number
+from ..springs.kinds import NoSpring
 
 if TYPE_CHECKING:
     from .problem import OcpConfig
-
-
-def _check_config(config: object) -> None:
-    from .problem import OcpConfig
-
-    check_instance("config", config, OcpConfig)
-
-__all__ = [
-    "BASES",
-    "LOWERS",
-    "N_ANGLE_PARAMS",
-    "N_ANGLE_ROWS",
-    "N_TRAPEZOID_ROWS",
-    "RAMPS",
-    "SpeedBounds",
-    "angle_bound_parameters",
-    "angle_rows",
-    "angle_step",
-    "constraint_bounds",
-    "design_bounds",
-    "ramp_steps",
-    "speed_bounds",
-]
 
 RAMPS = ("period", "angle")
 LOWERS = ("tube", "zero")
@@ -82,14 +58,9 @@ class SpeedBounds:
     basis: str = "time"
 
     def __post_init__(self) -> None:
-        if self.ramp not in RAMPS:
-            raise ValueError(f"ramp must be one of {RAMPS}, got {self.ramp!r}")
-        if self.lower not in LOWERS:
-            raise ValueError(f"lower must be one of {LOWERS}, got {self.lower!r}")
-        if self.basis not in BASES:
-            raise ValueError(f"basis must be one of {BASES}, got {self.basis!r}")
-        if (isinstance(self.tolerance, bool) or not isinstance(self.tolerance, int | float)
-                or not math.isfinite(self.tolerance) or not 0 <= self.tolerance < 1):
+        for name, options in (("ramp", RAMPS), ("lower", LOWERS), ("basis", BASES)):
+            check_choice(name, getattr(self, name), options)
+        if check_number("tolerance", self.tolerance, allow_zero=True) >= 1:
             raise ValueError(f"tolerance must be in [0, 1), got {self.tolerance!r}")
 
     @property
@@ -108,13 +79,12 @@ def speed_bounds(config: OcpConfig, theta: np.ndarray | None = None
     samples (``theta`` ignored). Angle basis: at the crank angles ``theta`` (rad),
     e.g. the nodes of a solution (the same bounds the constraint rows of
     :func:`angle_rows` impose, together with ``0 <= omega <= (1 + tol) omega_mean``)."""
-    _check_config(config)
     b = config.bounds
     w, tol = config.mean_speed, b.tolerance
     if b.basis == "angle":
         if theta is None:
             raise ValueError("speed bounds in crank angle need the angles theta")
-        th = check_finite("theta (rad)", theta)
+        th = np.asarray(theta, dtype=float)
         ra, end = b.ramp_angle, config.revolutions * 2 * np.pi
         s = np.sqrt(np.clip(np.minimum.reduce([np.ones_like(th), th / ra, (end - th) / ra]),
                             0.0, None))
@@ -144,7 +114,6 @@ def speed_bounds(config: OcpConfig, theta: np.ndarray | None = None
 
 def ramp_steps(config: OcpConfig) -> float:
     """Length of the time-basis ramp in samples (real): ``t_r / Ts`` (Eq. 8b)."""
-    _check_config(config)
     return config.bounds.ramp_time(config.mean_speed) / config.sample_time
 
 
@@ -153,14 +122,12 @@ def angle_step(config: OcpConfig) -> float:
     ``(1 - tol) omega_mean`` just before the end of the ramp-up (and back just after
     the start of the ramp-down): one sample of crank angle at the mean speed,
     ``omega_mean Ts``, the resolution of the grid (a true step is not smooth)."""
-    _check_config(config)
     return config.mean_speed * config.sample_time
 
 
 def angle_bound_parameters(config: OcpConfig) -> list[float]:
     """NLP parameters of the angle-basis speed bounds (Eq. 8b): (mean speed in rad/s,
     tolerance, ramp angle in rad, end angle in rad, step width in rad)."""
-    _check_config(config)
     b = config.bounds
     return [config.mean_speed, b.tolerance, b.ramp_angle, config.revolutions * 2 * np.pi,
             angle_step(config)]
@@ -179,13 +146,6 @@ def angle_rows(theta: ca.SX, omega: ca.SX, par: ca.SX) -> ca.SX:
     3. "tube" lower bound ``omega^2 >= L^2 min(1, theta / r, (E - theta) / r)`` (row >= 0).
 
     The squares keep the rows smooth at theta = 0 and E, where sqrt is not."""
-    if not bk.is_symbolic(theta, omega, par):
-        check_number("theta (rad)", theta, positive=False)
-        check_number("omega (rad/s)", omega, positive=False)
-        values = check_finite("par", par)
-        if values.shape != (N_ANGLE_PARAMS,) or min(values[0], values[2], values[4]) <= 0:
-            raise ValueError(f"par must be the {N_ANGLE_PARAMS} angle_bound_parameters (mean "
-                             f"speed, ramp angle and step > 0), got {par!r}")
     w, tol, ra, end, delta = (par[i] for i in range(5))
     up, lo = (1 + tol) * w, (1 - tol) * w
     step = ca.fmin(ca.fmax(ca.fmin(theta - ra, end - ra - theta) / delta + 1.0, 0.0), 1.0)
@@ -201,7 +161,6 @@ def constraint_bounds(config: OcpConfig) -> tuple[np.ndarray | float, np.ndarray
     for the angle basis, the rows of :func:`angle_rows` at nodes 1..N-1 (the ones
     of the chosen lower bound; node N is fixed at rest at the end angle); the rows are
     dimensionless (rad/s and rad/s^2 residuals scaled by the mean speed)."""
-    _check_config(config)
     if config.bounds.basis == "time":
         return 0.0, 0.0
     inf = np.inf
@@ -216,8 +175,7 @@ def constraint_bounds(config: OcpConfig) -> tuple[np.ndarray | float, np.ndarray
 def design_bounds(config: OcpConfig) -> tuple[np.ndarray, np.ndarray]:
     """Bounds on the design vector p (N m and rad, Eq. 7a's p): fixed for no spring
     (p = 0) or a given design; the spring kind's box otherwise."""
-    _check_config(config)
-    if config.spring.name == "none":
+    if isinstance(config.spring, NoSpring):
         return config.spring.design_bounds(config.amplitude_max)
     if config.design is not None:
         d = np.asarray(config.design, dtype=float)

@@ -1,7 +1,7 @@
 """Why a co-design OCP has no solution: checks that need no solve, and the likely
 binding limits when IPOPT fails anyway.
 
-:func:`check_feasible` proves infeasibility from two necessary conditions of the
+:func:`refuse_infeasible` proves infeasibility from two necessary conditions of the
 continuous problem (Eq. 7-8), each in milliseconds:
 
 * *horizon vs speed bounds*: along the upper speed bound the crank must reach the
@@ -19,15 +19,18 @@ trapezoidal discretisation, so a flagged problem is infeasible beyond doubt.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from ..core.checks import check_instance
 from ..core.params import Setup, setup_or_default
 from ..drivetrain import model as drivetrain
+from ..springs.kinds import FourierSeriesSpring, NoSpring, SineSpring
 from .bounds import ramp_steps, speed_bounds
 from .problem import OcpConfig, OcpInfeasibleError
 
-__all__ = ["MARGIN", "check_feasible", "likely_causes", "spring_energy_range"]
+if TYPE_CHECKING:
+    from .transcription import Layout
 
 #: Safety factor of the necessary conditions (see the module docstring).
 MARGIN = 1.05
@@ -38,27 +41,25 @@ def spring_energy_range(config: OcpConfig) -> float:
     of the fixed design over a revolution, or the largest barrier a free design can
     have (``2 amplitude_max / n`` for the sine; the sum of the units' ``2 A / n``
     for the two-unit springs; every coefficient at its bound for a Fourier series)."""
-    check_instance("config", config, OcpConfig)
     spring = config.spring
-    if spring.name == "none":
+    if isinstance(spring, NoSpring):
         return 0.0
     theta = np.linspace(0.0, 2 * np.pi, 4097)
     if config.design is not None:
         u = np.asarray(spring.structure.energy(theta, np.asarray(config.design, float)))
         return float(np.max(u) - np.min(u))
-    if spring.name == "sine":
+    if isinstance(spring, SineSpring):
         return 2 * config.amplitude_max / spring.order
-    if spring.name == "fourier":
+    if isinstance(spring, FourierSeriesSpring):
         return float(sum(2 * np.sqrt(2) * config.amplitude_max / n for n in spring.orders))
     # two units: the energy range is at most the sum of each unit's own range
     u = np.asarray(spring.energy(theta, np.zeros(2)))
     return float(2 * (np.max(u) - np.min(u)))
 
 
-def check_feasible(config: OcpConfig, setup: Setup | None = None) -> None:
+def refuse_infeasible(config: OcpConfig, setup: Setup | None = None) -> None:
     """Raise :class:`~ams.ocp.problem.OcpInfeasibleError` (naming the binding
     setting) if ``config`` provably has no solution; see the module docstring."""
-    check_instance("config", config, OcpConfig)
     s = setup_or_default(setup)
     end = config.revolutions * 2 * np.pi
     w, tol = config.mean_speed, config.bounds.tolerance
@@ -102,17 +103,10 @@ def check_feasible(config: OcpConfig, setup: Setup | None = None) -> None:
             f"speed, and the spring can give at most {spring_energy_range(config):.4g} J")
 
 
-def likely_causes(config: OcpConfig, layout, w: np.ndarray, status: str) -> str:
+def likely_causes(config: OcpConfig, layout: Layout, w: np.ndarray, status: str) -> str:
     """A note naming the settings most likely responsible for a failed solve, from
     IPOPT's last iterate ``w`` (never returned as a result): the share of samples with
     the torque at its limit, the largest speed-bound violation and the horizon."""
-    from .transcription import Layout
-
-    check_instance("config", config, OcpConfig)
-    check_instance("layout", layout, Layout)
-    if not isinstance(w, np.ndarray) or w.shape != (layout.n_w,) or layout.n != config.n:
-        raise ValueError(f"w must be an array of the {layout.n_w} entries of layout, and "
-                         f"layout have the N = {config.n} of config; got {w!r:.80}, {layout}")
     torque = w[layout.torque()]
     omega = w[layout.omega()]
     at_limit = float(np.mean(np.abs(torque) > 0.99 * config.torque_limit))

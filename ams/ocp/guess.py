@@ -7,15 +7,12 @@ import dataclasses
 
 import numpy as np
 
-from ..core.checks import check_finite, check_instance
 from ..core.params import Setup, setup_or_default
 from ..drivetrain import model as drivetrain
+from ..springs.kinds import NoSpring
 from .bounds import design_bounds, speed_bounds
 from .problem import OcpConfig
 from .transcription import Layout
-
-__all__ = ["inverse_dynamics_guess", "start_designs", "warm_guess"]
-
 
 
 def inverse_dynamics_guess(config: OcpConfig, design: np.ndarray,
@@ -25,8 +22,7 @@ def inverse_dynamics_guess(config: OcpConfig, design: np.ndarray,
     angle) and the motor torque that makes the discrete dynamics hold exactly along
     it (clipped). For the angle basis the profile is that of the time basis with the
     same ramp: its constant-acceleration ramp is the middle of the angle-basis tube."""
-    check_instance("config", config, OcpConfig)
-    design = _design(design, config)
+    design = np.asarray(design, dtype=float)
     s = setup_or_default(setup)
     n, ts = config.n, config.sample_time
     lb, ub = speed_bounds(dataclasses.replace(
@@ -48,8 +44,7 @@ def start_designs(config: OcpConfig) -> list[np.ndarray]:
     """Initial designs p0 of the multistart (Sec. 3.2.1): the fixed design, or the
     spring kind's ``config.starts`` designs spread over its phase (see
     :mod:`ams.springs.kinds`)."""
-    check_instance("config", config, OcpConfig)
-    if config.spring.name == "none" or config.design is not None:
+    if isinstance(config.spring, NoSpring) or config.design is not None:
         lo, _ = design_bounds(config)
         return [lo]
     return config.structure.start_designs(config.starts, config.amplitude_max)
@@ -63,14 +58,9 @@ def warm_guess(config: OcpConfig, design: np.ndarray, theta: np.ndarray, omega: 
     ``k / N``, which maps ramp onto ramp: the angle is rescaled to the new end angle,
     the speed by the ratio of the cycle times and the torque by its square (inertial
     torque scales with the speed squared)."""
-    check_instance("config", config, OcpConfig)
-    design = _design(design, config)
-    theta, omega = check_finite("theta (rad)", theta), check_finite("omega (rad/s)", omega)
-    torque = check_finite("torque (N m)", torque)
-    if torque.ndim != 1 or torque.size < 1 or not (
-            theta.shape == omega.shape == (torque.size + 1,)):
-        raise ValueError(f"theta and omega must have one entry more than torque, got shapes "
-                         f"{theta.shape}, {omega.shape}, {torque.shape}")
+    design = np.asarray(design, dtype=float)
+    theta, omega = np.asarray(theta, dtype=float), np.asarray(omega, dtype=float)
+    torque = np.asarray(torque, dtype=float)
     n_old = np.asarray(torque).size
     n = config.n
     if n_old != n:
@@ -83,11 +73,3 @@ def warm_guess(config: OcpConfig, design: np.ndarray, theta: np.ndarray, omega: 
         omega = np.interp(s_new, s_old, omega) * speed
         torque = np.interp(mid_new, mid_old, torque) * speed**2
     return Layout(n, config.structure.n_design).pack(design, theta, omega, torque)
-
-
-def _design(design: object, config: OcpConfig) -> np.ndarray:
-    p = check_finite("design", design)
-    if p.shape != (config.structure.n_design,):
-        raise ValueError(f"design must have {config.structure.n_design} entries (the "
-                         f"{config.structure.name} spring's p), got {design!r}")
-    return p

@@ -4,19 +4,18 @@ in this process and worker processes at once, or one warm-started solve."""
 from __future__ import annotations
 
 import threading
+from typing import Any
 
 import numpy as np
 
-from ..core.checks import check_instance
+from ..core.checks import check_instance, check_integer, check_sequence, check_vector
 from ..core.params import Setup
 from .bounds import design_bounds
-from .diagnose import check_feasible
+from .diagnose import refuse_infeasible
 from .guess import inverse_dynamics_guess, start_designs, warm_guess
 from .problem import OcpConfig, OcpResult, OcpSolveError
 from .solution import make_result
 from .solver import solver_for
-
-__all__ = ["WARM_MAX_ITER", "solve", "solve_starts"]
 
 #: IPOPT iteration limit of a warm-started solve (a warm start from a solved neighbour
 #: takes 5-90 iterations; one that needs hundreds is slower than the multistart).
@@ -28,7 +27,7 @@ def _solve_start(config: OcpConfig, design0: np.ndarray, guess: np.ndarray | Non
     """One start: returns a report dict (with w if it succeeded)."""
     solver = solver_for(config, setup, compile)
     w0 = guess if guess is not None else inverse_dynamics_guess(config, design0, setup)
-    report = {"design0": [float(x) for x in design0]}
+    report: dict[str, Any] = {"design0": [float(x) for x in design0]}
     try:
         w, stats = solver.solve(config, w0, max_iter=max_iter)
     except OcpSolveError as exc:
@@ -91,17 +90,16 @@ def solve_starts(config: OcpConfig, setup: Setup | None = None, compile: bool = 
     that start only), None where IPOPT failed. For callers that follow each start
     further, e.g. up a ladder of spring amplitudes (:mod:`ams.adaptive.envelope`)."""
     check_instance("config", config, OcpConfig)
-    check_feasible(config, setup)
     lo, hi = design_bounds(config)
+    if designs is not None:
+        designs = [check_vector(f"designs[{i}]", d0, size=lo.size)
+                   for i, d0 in enumerate(check_sequence("designs", designs, object))]
+    refuse_infeasible(config, setup)
     if designs is None:
         designs = start_designs(config)
-    elif not isinstance(designs, list | tuple) or not designs:
-        raise ValueError(f"designs must be a non-empty list of start designs, got {designs!r}")
     out: list[OcpResult | None] = []
     for d0 in designs:
         d0 = np.asarray(d0, float)
-        if d0.shape != lo.shape or not np.all(np.isfinite(d0)):
-            raise ValueError(f"each start design must be {lo.size} finite values, got {d0!r}")
         report = _solve_start(config, np.clip(d0, lo, hi), None, setup, compile)
         public = {k: v for k, v in report.items() if k not in ("w", "stats", "message")}
         out.append(make_result(config, report["w"], report["stats"], [public], setup)
@@ -116,7 +114,7 @@ def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
     phase when the design is free) and return the best solution.
 
     Settings that make the problem infeasible before any solve (see
-    :func:`~ams.ocp.diagnose.check_feasible`) raise
+    :func:`~ams.ocp.diagnose.refuse_infeasible`) raise
     :class:`~ams.ocp.problem.OcpInfeasibleError` at once. Every start is reported in
     ``result.starts`` (initial design, IPOPT status, cost, design, iterations, wall
     time). ``warm_start``: a previous result whose trajectories (interpolated onto this
@@ -127,18 +125,19 @@ def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
     starts in that many processes (this one and ``n_jobs - 1`` workers). Raises
     :class:`~ams.ocp.problem.OcpSolveError` (with the statuses) if no start succeeds.
     """
-    if isinstance(n_jobs, bool) or not isinstance(n_jobs, int) or n_jobs < 1:
-        raise ValueError(f"n_jobs must be an integer >= 1, got {n_jobs!r}")
+    n_jobs, warm_max_iter = (check_integer(name, value, low=1, high=10**6) for name, value in
+                             (("n_jobs", n_jobs), ("warm_max_iter", warm_max_iter)))
     check_instance("config", config, OcpConfig)
-    if isinstance(warm_max_iter, bool) or not isinstance(warm_max_iter, int) or warm_max_iter < 1:
-        raise ValueError(f"warm_max_iter must be an integer >= 1, got {warm_max_iter!r}")
-    check_feasible(config, setup)
     if warm_start is not None:
         check_instance("warm_start", warm_start, OcpResult)
-        if np.asarray(warm_start.design).size != config.structure.n_design:
-            raise ValueError(f"warm_start has a design of {np.asarray(warm_start.design).size} "
-                             f"entries; the {config.spring.name} spring has "
-                             f"{config.structure.n_design}")
+        size = np.asarray(warm_start.torque).size
+        for name, value, entries in (("design", warm_start.design, config.structure.n_design),
+                                     ("torque", warm_start.torque, size),
+                                     ("theta", warm_start.theta, size + 1),
+                                     ("omega", warm_start.omega, size + 1)):
+            check_vector(f"warm_start.{name}", value, size=entries)
+    refuse_infeasible(config, setup)
+    if warm_start is not None:
         design0 = np.clip(warm_start.design, *design_bounds(config))
         w0 = warm_guess(config, design0, warm_start.theta, warm_start.omega, warm_start.torque)
         reports = [_solve_start(config, design0, w0, setup, compile, warm_max_iter)]

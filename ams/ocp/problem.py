@@ -8,31 +8,22 @@ figures of merit, solver statistics and the settings that made it).
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.checks import check_finite, check_instance
+from ..core.checks import (
+    check_choice,
+    check_finite,
+    check_instance,
+    check_integer,
+    check_number,
+    check_vector,
+)
 from ..drivetrain.model import DrivetrainConfig
 from ..springs import kinds as spring_kinds
 from ..springs.kinds import NoSpring, SineSpring, SpringKind
 from .bounds import SpeedBounds
-
-__all__ = [
-    "DEFAULT_ALPHA",
-    "MAX_INTERVALS",
-    "REFERENCE_CYCLES",
-    "REFERENCE_INTERVALS",
-    "REFERENCE_RPM",
-    "REFERENCE_SAMPLE_TIME",
-    "OcpConfig",
-    "OcpInfeasibleError",
-    "OcpResult",
-    "OcpSolveError",
-    "as_dict",
-    "config_from_dict",
-]
 
 #: The paper's horizon: N = 2100 samples at 600 RPM (Sec. 3.3).
 REFERENCE_INTERVALS = 2100
@@ -64,17 +55,6 @@ class OcpInfeasibleError(ValueError):
     def __init__(self, setting: str, message: str) -> None:
         super().__init__(f"infeasible OCP ({setting}): {message}")
         self.setting = setting
-
-
-def _positive(name: str, value: object) -> None:
-    if (isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating)
-            or not math.isfinite(value) or value <= 0):
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-
-
-def _integer(name: str, value: object, low: int) -> None:
-    if (isinstance(value, bool) or not isinstance(value, int | np.integer)) or value < low:
-        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -110,30 +90,21 @@ class OcpConfig:
     starts: int = 5
 
     def __post_init__(self) -> None:
-        for name in ("rpm", "sample_time", "torque_limit", "revolutions", "amplitude_max"):
-            _positive(name, getattr(self, name))
-        if not isinstance(self.theta_init, int | float | np.number) or not math.isfinite(
-                self.theta_init):
-            raise ValueError(f"theta_init must be a finite angle in rad, got {self.theta_init!r}")
-        if (isinstance(self.alpha, bool) or not isinstance(self.alpha, int | float | np.number)
-                or not math.isfinite(self.alpha) or self.alpha < 0):
-            raise ValueError(f"alpha must be a finite number >= 0 (s^2), got {self.alpha!r}")
-        if not isinstance(self.spring, spring_kinds.KINDS_TUPLE):
-            raise TypeError(f"spring must be a spring kind of ams.springs.kinds, "
-                            f"got {self.spring!r}")
-        if not isinstance(self.bounds, SpeedBounds):
-            raise TypeError(f"bounds must be a SpeedBounds, got {self.bounds!r}")
-        if self.intervals is not None:
-            _integer("intervals", self.intervals, 2)
-        _integer("starts", self.starts, 1)
+        for name, kw in (("rpm", {}), ("sample_time", {}), ("torque_limit", {}),
+                         ("revolutions", {}), ("amplitude_max", {}),
+                         ("theta_init", {"positive": False}), ("alpha", {"allow_zero": True})):
+            check_number(name, getattr(self, name), **kw)
+        for name, kind in (("spring", spring_kinds.KINDS_TUPLE), ("bounds", SpeedBounds),
+                           ("intervals", (int, np.integer, type(None))),
+                           ("starts", (int, np.integer))):
+            check_instance(name, getattr(self, name), kind)
+        for name, low in (("intervals", 2), ("starts", 1)):
+            if getattr(self, name) is not None:
+                check_integer(name, getattr(self, name), low)
         for name in ("branch", "direction"):
-            if getattr(self, name) not in (1, -1):
-                raise ValueError(f"{name} must be +1 or -1, got {getattr(self, name)!r}")
+            check_choice(name, getattr(self, name), (1, -1))
         if self.design is not None:
-            d = np.asarray(self.design, dtype=float) if _is_numbers(self.design) else None
-            if d is None or d.shape != (self.spring.n_design,) or not np.all(np.isfinite(d)):
-                raise ValueError(f"design must be None or {self.spring.n_design} finite numbers "
-                                 f"(the {self.spring.name} spring's p), got {self.design!r}")
+            check_vector("design", self.design, size=self.spring.n_design)
         if not 2 <= self.n <= MAX_INTERVALS:
             raise ValueError(f"the horizon N = {self.n} (from rpm = {self.rpm!r}, revolutions ="
                              f" {self.revolutions!r}, sample_time = {self.sample_time!r}, "
@@ -168,14 +139,6 @@ class OcpConfig:
         """The same OCP without a spring (the sine structure of the same order)."""
         return dataclasses.replace(self, spring=NoSpring(order=self.spring.main_order),
                                    design=None)
-
-
-def _is_numbers(value: object) -> bool:
-    try:
-        np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        return False
-    return True
 
 
 @dataclass
@@ -213,7 +176,6 @@ class OcpResult:
 
 def as_dict(config: OcpConfig) -> dict:
     """The JSON-able dict form of an :class:`OcpConfig` (``OcpResult.config``)."""
-    check_instance("config", config, OcpConfig)
     d = dataclasses.asdict(config)
     d["spring"] = spring_kinds.to_dict(config.spring)
     d["design"] = None if config.design is None else [float(x) for x in config.design]
@@ -225,8 +187,8 @@ def config_from_dict(d: dict) -> OcpConfig:
     ``OcpResult.config`` (its dict form, :func:`as_dict`)."""
     check_instance("d", d, dict)
     d = dict(d)
-    check_instance("spring", d.get("spring"), dict)
-    check_instance("bounds", d.get("bounds"), dict)
+    for name in ("spring", "bounds"):
+        check_instance(name, d.get(name), dict)
     d["spring"] = spring_kinds.from_dict(d["spring"])
     d["bounds"] = SpeedBounds(**d["bounds"])
     if d.get("design") is not None:

@@ -6,26 +6,19 @@ from __future__ import annotations
 import numpy as np
 
 from ..core import metrics
-from ..core.checks import check_finite, check_instance
 from ..core.params import Setup, setup_or_default
 from .bounds import speed_bounds
 from .problem import OcpConfig, OcpResult, as_dict
 from .transcription import Layout
-
-__all__ = ["make_result"]
 
 
 def make_result(config: OcpConfig, w: np.ndarray, stats: dict, starts: list,
                 setup: Setup | None = None) -> OcpResult:
     """Assemble an :class:`OcpResult` from the solution vector w and IPOPT's stats,
     with the Table 3 metrics (RMS, peak in N m; Eq. 9 energy in J)."""
-    check_instance("config", config, OcpConfig)
-    check_instance("stats", stats, dict)
     s = setup_or_default(setup)
     layout = Layout(config.n, config.structure.n_design)
-    w = check_finite("w", w)
-    if w.shape != (layout.n_w,):
-        raise ValueError(f"w must have {layout.n_w} entries (N = {config.n}), got {w.shape}")
+    w = np.asarray(w, dtype=float)
     design = w[layout.design()].copy()
     theta, omega, torque = w[layout.theta()], w[layout.omega()], w[layout.torque()]
     en = metrics.energy(torque, omega, config.sample_time, s.motor.resistance,

@@ -12,24 +12,21 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from collections.abc import Callable
 from concurrent.futures import Future
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import Any, Literal, Protocol, overload
 
 import casadi as ca
 import numpy as np
 
 from ..core import stagewise
-from ..core.checks import check_instance
 from ..core.params import Setup, setup_or_default
 from ..drivetrain.model import DrivetrainConfig
 from .bounds import constraint_bounds
 from .problem import OcpConfig, OcpSolveError
 from .transcription import Layout, nlp_parameters, objective, stage_function, variable_bounds
-
-__all__ = ["IPOPT_OPTIONS", "UPGRADE_AFTER", "OcpSolver", "build_solver", "solver_for"]
 
 #: CPU time (s) of the solves with the mapped per-stage functions after which a solver
 #: compiles its per-horizon library in the background (about twice what the compile
@@ -70,6 +67,15 @@ IPOPT_OPTIONS = {
 }
 
 
+class _Upgrade(Protocol):
+    """Build the per-horizon library now (``wait``) or start compiling it."""
+
+    @overload
+    def __call__(self, wait: Literal[True]) -> stagewise.StagewiseNlp: ...
+    @overload
+    def __call__(self, wait: Literal[False]) -> Future: ...
+
+
 @dataclass
 class OcpSolver:
     """An IPOPT solver for one NLP structure, built once and reused for many solves
@@ -86,7 +92,7 @@ class OcpSolver:
     basis: str = "time"
     compiled: str = "none"
     library: str = ""
-    upgrade: Callable[[bool], stagewise.StagewiseNlp | Future] | None = None
+    upgrade: _Upgrade | None = None
     mapped_time: float = 0.0  # s of CPU
     pending: Future | None = None
     nlp: stagewise.StagewiseNlp | None = None
@@ -176,6 +182,10 @@ def build_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
     cost = objective(layout, sample_time)
     nlp = stagewise.build(*args, compile=compile, objective=cost)
 
+    @overload
+    def upgrade(wait: Literal[True]) -> stagewise.StagewiseNlp: ...
+    @overload
+    def upgrade(wait: Literal[False]) -> Future: ...
     def upgrade(wait: bool) -> stagewise.StagewiseNlp | Future:
         if wait:
             return stagewise.build(*args, compile=True, objective=cost)
@@ -188,15 +198,14 @@ def build_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
 
 
 def _nlpsol(nlp: stagewise.StagewiseNlp, extra: dict | None = None) -> ca.Function:
-    opts = dict(IPOPT_OPTIONS, grad_f=nlp.grad_f, jac_g=nlp.jac_g, hess_lag=nlp.hess_lag,
-                **(extra or {}))
+    opts: dict[str, Any] = dict(IPOPT_OPTIONS, grad_f=nlp.grad_f, jac_g=nlp.jac_g,
+                                hess_lag=nlp.hess_lag, **(extra or {}))
     return ca.nlpsol("ams_ocp", "ipopt", nlp.nlp, opts)
 
 
 def solver_for(config: OcpConfig, setup: Setup | None = None, compile: bool = True
                ) -> OcpSolver:
     """The (cached) IPOPT solver of Eq. 7-8 for the structure of ``config``."""
-    check_instance("config", config, OcpConfig)
     dconf = dataclasses.replace(config.drivetrain(), theta_init=0.0)
     return build_solver(config.n, config.sample_time, dconf, setup_or_default(setup), compile,
                         config.bounds.basis)

@@ -25,20 +25,11 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..core.checks import check_choice, check_instance, check_integer, check_number
 from ..core.params import Setup
 from ..drivetrain import model as drivetrain
 from ..drivetrain.model import DrivetrainConfig
 from .bounds import N_ANGLE_PARAMS, angle_bound_parameters, angle_rows, design_bounds, speed_bounds
-from .problem import MAX_INTERVALS, OcpConfig
-
-__all__ = [
-    "Layout",
-    "nlp_parameters",
-    "objective",
-    "stage_function",
-    "variable_bounds",
-]
+from .problem import OcpConfig
 
 
 @dataclass(frozen=True)
@@ -48,10 +39,6 @@ class Layout:
 
     n: int
     n_p: int = 2
-
-    def __post_init__(self) -> None:
-        check_integer("n", self.n, 1, MAX_INTERVALS)
-        check_integer("n_p", self.n_p, 0, 1000)
 
     @property
     def n_w(self) -> int:
@@ -100,10 +87,6 @@ def stage_function(dconf: DrivetrainConfig, setup: Setup, ts: float, basis: str 
     constant), P = (theta_init in rad, alpha in s^2) (+ the angle-bound parameters for
     the angle basis). g: the trapezoid residual scaled by 1/Ts (rad/s, rad/s^2) and,
     for the angle basis, the speed-bound rows at node k+1."""
-    check_instance("dconf", dconf, DrivetrainConfig)
-    check_instance("setup", setup, Setup)
-    check_number("ts (s)", ts)
-    check_choice("basis", basis, ("time", "angle"))
     n_p = dconf.spring.n_design
     n_par = 2 + (N_ANGLE_PARAMS if basis == "angle" else 0)
     v = ca.SX.sym("v", 5 + n_p)
@@ -122,8 +105,6 @@ def objective(layout: Layout, ts: float) -> Callable[[ca.MX, ca.MX], ca.MX]:
     """The cost of Eq. 8a times Ts on the whole decision vector, ``Ts sum_k u_k^2 +
     alpha Ts sum_{k>=1} ((u_k - u_{k-1}) / Ts)^2`` with alpha = P[1] (s^2): a
     quadratic, evaluated and differentiated directly (its Hessian is constant)."""
-    check_instance("layout", layout, Layout)
-    check_number("ts (s)", ts)
     idx = layout.torque().tolist()
 
     def cost(w: ca.MX, par: ca.MX) -> ca.MX:
@@ -136,7 +117,6 @@ def objective(layout: Layout, ts: float) -> Callable[[ca.MX, ca.MX], ca.MX]:
 def nlp_parameters(config: OcpConfig) -> list[float]:
     """The NLP parameter vector P: (theta_init in rad, alpha in s^2) and, for the
     angle basis, :func:`~ams.ocp.bounds.angle_bound_parameters`."""
-    check_instance("config", config, OcpConfig)
     extra = angle_bound_parameters(config) if config.bounds.basis == "angle" else []
     return [config.theta_init, config.alpha, *extra]
 
@@ -146,11 +126,6 @@ def variable_bounds(config: OcpConfig, layout: Layout) -> tuple[np.ndarray, np.n
     ``0 <= omega <= (1 + tol) omega_mean`` and rest at the end, the rest are
     constraint rows), torque (8c), end angle (8d), rest start (8e); in rad, rad/s,
     N m and the design's units."""
-    check_instance("config", config, OcpConfig)
-    check_instance("layout", layout, Layout)
-    if (layout.n, layout.n_p) != (config.n, config.structure.n_design):
-        raise ValueError(f"layout {layout} does not match config (N = {config.n}, "
-                         f"{config.structure.n_design} design entries)")
     lbw = np.full(layout.n_w, -np.inf)
     ubw = np.full(layout.n_w, np.inf)
     lbw[layout.design()], ubw[layout.design()] = design_bounds(config)

@@ -46,10 +46,6 @@ import numpy as np
 from ..core.params import DATA
 from .dependencies import dependencies
 
-__all__ = ["FORMAT", "LOAD_ONLY_ENV", "RESULTS", "CacheEvent", "StaleResult", "cache_key",
-           "canonical", "get_or_compute", "is_load_only", "load", "load_only", "producer",
-           "record", "save"]
-
 RESULTS = DATA / "results"
 #: Version of the stored layout (2: content hashes and dependencies in the ``.json``).
 FORMAT = 2
@@ -210,7 +206,7 @@ def save(result: Any, name: str, key: str, inputs: Mapping, root: Path = RESULTS
     with the SHA-256 of the ``.npz`` and of the ``.json``'s own content in the ``.json``."""
     if not dataclasses.is_dataclass(result):
         raise TypeError("a cached result must be a dataclass instance")
-    arrays: dict[str, np.ndarray] = {}
+    arrays: dict[str, Any] = {}  # name -> np.ndarray (Any: np.savez's keyword typing)
     scalars: dict[str, Any] = {}
     for f in dataclasses.fields(result):
         value = getattr(result, f.name)

@@ -11,9 +11,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["CHAPTER_TITLES", "COVERAGE", "OFF_REASONS", "STATUSES", "Entry", "counts", "entries",
-           "off_reason", "scope", "where"]
-
 #: The allowed statuses.
 STATUSES = ("reproduced", "partly", "not yet", "not applicable")
 

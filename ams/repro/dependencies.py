@@ -34,9 +34,6 @@ from types import ModuleType
 
 from ..core.params import DATA
 
-__all__ = ["DATA_FOLDERS", "EXCLUDED", "PACKAGE", "data_files", "dependencies",
-           "module_file", "module_imports"]
-
 #: The ``ams`` package directory.
 PACKAGE = Path(__file__).resolve().parents[1]
 #: Sub-folders of ``data`` whose files are model inputs.
@@ -149,7 +146,7 @@ def _strings(source: str) -> str:
 
 def data_files(data_dir: Path = DATA) -> list[Path]:
     """Every file under the model-input folders :data:`DATA_FOLDERS` of ``data_dir``."""
-    files = []
+    files: list[Path] = []
     for folder in DATA_FOLDERS:
         root = data_dir / folder
         if root.is_dir():

@@ -1,8 +1,9 @@
 """The committed reference of the scorecard: every ``ours`` value as last accepted.
 
 ``data/scorecard_reference.json`` holds ``{row_id: value}`` (``null`` for a missing row)
-for every scorecard row except wall-clock timings (rows whose id ends in ``_seconds``,
-which vary from machine to machine). A test compares the computed scorecard with it,
+for every scorecard row except wall-clock timings (rows whose id ends in ``seconds``, such
+as ``fem.nonlinear_solve_seconds`` and ``design.seconds``: they vary from machine to
+machine). A test compares the computed scorecard with it,
 so a change of any number fails until the reference is rewritten, visibly, in the same
 commit: ``python -m ams scorecard --update-reference``.
 """
@@ -11,16 +12,11 @@ from __future__ import annotations
 
 import json
 import math
-import numbers
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-from ..core.checks import ArgumentTypeError, check_instance
 from ..core.params import DATA
 from .scorecard import Row
-
-__all__ = ["REFERENCE", "REL_TOL", "differences", "is_timing", "load_reference",
-           "reference_values", "write_reference"]
 
 REFERENCE = DATA / "scorecard_reference.json"
 #: Relative tolerance of the comparison: only the last bits of a double may differ.
@@ -28,8 +24,9 @@ REL_TOL = 1e-12
 
 
 def is_timing(row_id: str) -> bool:
-    """True for a wall-clock timing row (its id ends in ``_seconds``)."""
-    return row_id.endswith("_seconds")
+    """True for a wall-clock timing row: its id ends in ``seconds`` (``..._seconds`` or a
+    last part ``seconds``, as ``design.seconds``)."""
+    return row_id.endswith("seconds")
 
 
 def reference_values(rows: Iterable[Row]) -> dict[str, float | None]:
@@ -57,14 +54,11 @@ def load_reference(path: Path = REFERENCE) -> dict[str, float | None]:
 
 def differences(rows: Iterable[Row], reference: Mapping[str, float | None]) -> list[str]:
     """One line per row whose value differs from the reference (beyond :data:`REL_TOL`),
-    and per row that one side has and the other lacks."""
-    check_instance("reference", reference, Mapping)
-    for rid, value in reference.items():
-        if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
-            raise ArgumentTypeError(f"reference[{rid!r}] must be a number or None, got {value!r}")
+    and per row that one side has and the other lacks; timing rows are skipped on both
+    sides (an older reference may still hold one)."""
     ours = reference_values(rows)
     out = []
-    for rid in sorted(set(ours) | set(reference)):
+    for rid in sorted(set(ours) | {rid for rid in reference if not is_timing(rid)}):
         if rid not in reference:
             out.append(f"{rid}: new row, ours = {ours[rid]!r} (not in the reference)")
         elif rid not in ours:

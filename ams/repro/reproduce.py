@@ -24,8 +24,6 @@ from pathlib import Path
 from . import cache
 from .scorecard import result_modules
 
-__all__ = ["reproduce"]
-
 PREFIX = "ams.results."
 
 

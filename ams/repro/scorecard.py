@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import importlib
 import math
-import numbers
 import pkgutil
 import tomllib
 from dataclasses import asdict, dataclass
@@ -20,15 +19,8 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from ..core.checks import ArgumentTypeError, check_choice, check_instance, check_number
+from ..core.checks import check_choice, check_number
 from ..core.params import DATA
-
-__all__ = [
-    "PAPER_VALUES", "TOL_KINDS", "VERIFICATION_TARGETS", "Reference", "Row", "as_dicts",
-    "format_table", "format_value", "load_references", "our_values", "paper_value",
-    "references", "result_modules", "scorecard", "split_rows", "status",
-    "status_counts", "tolerance_text",
-]
 
 PAPER_VALUES = DATA / "paper_values.toml"
 VERIFICATION_TARGETS = DATA / "verification_targets.toml"
@@ -53,9 +45,9 @@ class Reference:
     def __post_init__(self) -> None:
         check_number(f"{self.id}: value", self.value, positive=False)
         check_number(f"{self.id}: tol", self.tol, allow_zero=True)
-        check_choice(f"{self.id}: tol_kind", self.tol_kind, TOL_KINDS)
-        check_choice(f"{self.id}: kind", self.kind, ("paper", "target"))
-        check_choice(f"{self.id}: role", self.role, ("result", "input"))
+        for name, options in (("tol_kind", TOL_KINDS), ("kind", ("paper", "target")),
+                              ("role", ("result", "input"))):
+            check_choice(f"{self.id}: {name}", getattr(self, name), options)
 
 
 @dataclass(frozen=True)
@@ -141,10 +133,6 @@ def paper_value(row_id: str) -> float:
 
 def status(ref: Reference, ours: float | None) -> str:
     """``ok`` if ours is within the row's tolerance, ``off`` if not, ``missing`` if None."""
-    check_instance("ref", ref, Reference)
-    if ours is not None:
-        if isinstance(ours, bool) or not isinstance(ours, numbers.Real):
-            raise ArgumentTypeError(f"ours must be a number or None, got {ours!r}")
     if ours is None or not math.isfinite(ours):
         return "missing"
     dev = ours - ref.value
@@ -160,7 +148,6 @@ def status(ref: Reference, ours: float | None) -> str:
 
 def tolerance_text(ref: Reference) -> str:
     """Human-readable tolerance, e.g. ``±5 %`` or ``<= 0.5``."""
-    check_instance("ref", ref, Reference)
     if ref.tol_kind == "rel":
         return f"±{100 * ref.tol:g} %"
     if ref.tol_kind in ("abs", "pp"):
@@ -238,8 +225,6 @@ def format_table(rows: list[Row]) -> str:
 
 def format_value(x: float | None) -> str:
     """A value as the scorecard prints it (4 significant digits, ``—`` if missing)."""
-    if x is not None and (isinstance(x, bool) or not isinstance(x, numbers.Real)):
-        raise ArgumentTypeError(f"x must be a number or None, got {x!r}")
     return _fmt(x)
 
 

@@ -4,4 +4,3 @@ Each module defines ``scorecard_values(recompute=False) -> dict[str, float]`` an
 ``reproduce() -> None``; the scorecard discovers them all.
 """
 
-__all__: list[str] = []

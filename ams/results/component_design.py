@@ -30,7 +30,8 @@ from ..fem.solver import prepare, solve
 from ..fem.torque import torque_curve
 from ..repro import cache
 from ..springs import fourier
-from ..springs import models as springs
+from ..springs import inertia as spring_inertia
+from ..springs import prototype as springs
 
 CODE = dsr.CODE + (dsr, fourier, springs, targets, sys.modules[__name__])
 CODE_3D = CODE + (m3d,)
@@ -82,19 +83,20 @@ def fourbar_target() -> np.ndarray:
     larger unit has the amplitude of one spring unit, 10 N m."""
     th = np.linspace(0.0, 2 * np.pi, 720, endpoint=False)
     dec = fourier.decompose(th, targets.fourbar_load_torque(th, 600 * np.pi / 30), max_order=20)
-    sp = fourier.units(dec, n_units=2)
-    scale = AMPLITUDE / max(sp.amplitudes)
-    return scale * np.asarray(springs.fourier_spring_torque(dc.angles(), sp))
+    kind, p = fourier.units(dec, n_units=2)
+    scale = AMPLITUDE / max(p[0::2])
+    return scale * np.asarray(kind.torque(dc.angles(), p))
 
 
 def starts(space: dsp.DesignSpace, wanted: np.ndarray) -> dict[str, np.ndarray]:
-    """The three starts of the comparison: smart, symmetric, random (seed 1)."""
+    """The three starts of the comparison: smart, symmetric, random (seed 1), as design
+    vectors of ``space`` (m and rad) for the ``wanted`` torque (N m)."""
     return {"smart": dc.smart_start(space, wanted), "symmetric": dc.symmetric_start(space),
             "random": dc.random_start(space, 1)}
 
 
 @dataclass
-class DesignRun:
+class ComponentDesignRun:
     """One search: best vector ``x``, ``match`` (%), axial ``length`` (m, Eq. 12), 2D
     ``torque`` (N m/m) and ``wanted`` (N m) at ``angles``, best-so-far ``history``
     (match % per distinct candidate), ``n_evals`` distinct candidates (``n_failed`` of
@@ -124,7 +126,7 @@ class DesignRun:
 
 
 def _run(name: str, wanted: np.ndarray, start: str, evals: int, seconds: float,
-         fresh: bool) -> DesignRun:
+         fresh: bool) -> ComponentDesignRun:
     space = dc.space_for(wanted)
     x0 = starts(space, wanted)[start]
     fn = dsr.run_nomad if name == "NOMAD" else dsr.run_scipy
@@ -132,27 +134,29 @@ def _run(name: str, wanted: np.ndarray, start: str, evals: int, seconds: float,
            progress=f"{name} from the {start} start")
     start_ev = dc.evaluate(space, wanted, x0)
     b = r.best
-    return DesignRun(r.optimiser, start, np.asarray(b.x), b.match, b.length, dc.angles(),
-                     np.asarray(b.torque), wanted, 100 * np.maximum(0, 1 - r.history),
-                     r.n_distinct, r.n_failed, r.eval_seconds, r.seconds, r.n_cached,
-                     start_ev.match, r.stop, b.volume, dc.magnet_budget(wanted))
+    return ComponentDesignRun(r.optimiser, start, np.asarray(b.x), b.match, b.length,
+                              dc.angles(), np.asarray(b.torque), wanted,
+                              100 * np.maximum(0, 1 - r.history), r.n_distinct, r.n_failed,
+                              r.eval_seconds, r.seconds, r.n_cached, start_ev.match, r.stop,
+                              b.volume, dc.magnet_budget(wanted))
 
 
-def _cached_run(key: str, wanted, optimiser, start, evals, seconds, recompute) -> DesignRun:
+def _cached_run(key: str, wanted, optimiser, start, evals, seconds,
+                recompute) -> ComponentDesignRun:
     return cache.get_or_compute(
         key, lambda: _run(optimiser, wanted, start, evals, seconds, recompute),
         {"wanted": wanted, "optimiser": optimiser, "start": start, "evals": evals,
          "seconds": seconds, "mesh": dc.DESIGN_MESH, "tol": dc.DESIGN_TOL},
-        DesignRun, code=CODE, recompute=recompute)
+        ComponentDesignRun, code=CODE, recompute=recompute)
 
 
-def design(recompute: bool = False) -> DesignRun:
+def design(recompute: bool = False) -> ComponentDesignRun:
     """The paper's design (Figure 10): NOMAD from the smart start, 10 sin(2 theta) N m."""
     return _cached_run("design_main", sine_space()[1], "NOMAD", "smart", MAIN_EVALS,
                        MAIN_SECONDS, recompute)
 
 
-def comparison(recompute: bool = False) -> list[DesignRun]:
+def comparison(recompute: bool = False) -> list[ComponentDesignRun]:
     """NOMAD and SciPy Powell from each start, equal budgets (:data:`CMP_EVALS`)."""
     w = sine_space()[1]
     return [_cached_run(f"design_cmp_{o.split()[0].lower()}_{s}", w, o, s, CMP_EVALS,
@@ -160,20 +164,21 @@ def comparison(recompute: bool = False) -> list[DesignRun]:
             for o in ("NOMAD", "SciPy") for s in ("smart", "symmetric", "random")]
 
 
-def two_harmonic(recompute: bool = False) -> DesignRun:
+def two_harmonic(recompute: bool = False) -> ComponentDesignRun:
     """NOMAD from the smart start on :func:`fourbar_target`."""
     return _cached_run("design_fourbar", fourbar_target(), "NOMAD", "smart", 2 * CMP_EVALS,
                        CMP_SECONDS, recompute)
 
 
-def geometry_of(run: DesignRun, sink: float = 0.0):
+def geometry_of(run: ComponentDesignRun, sink: float = 0.0):
     """The geometry of a run's best vector, magnets sunk ``sink`` m into the back irons."""
-    space = dc.space_for(run.wanted, envelope=dsp.Envelope(sink=sink))
+    space = dc.space_for(run.wanted, limits=dsp.GeometryLimits(sink=sink))
     return dsp.to_geometry(space, run.x)
 
 
 def harmonic_amplitudes(torque: np.ndarray) -> np.ndarray:
-    """Amplitudes of the mechanical orders 0, 1, 2, ... of a torque over one revolution."""
+    """Amplitudes (N m) of the mechanical orders 0, 1, 2, ... of a torque (N m) sampled
+    uniformly over one revolution."""
     return np.abs(np.fft.rfft(torque)) * 2.0 / len(torque)
 
 
@@ -236,7 +241,7 @@ def sunk(recompute: bool = False) -> Sunk:
                                 Sunk, code=CODE, recompute=recompute)
 
 
-def rotor_inertia(run: DesignRun | None = None) -> dict[str, float]:
+def rotor_inertia(run: ComponentDesignRun | None = None) -> dict[str, float]:
     """Inertia (kg m^2) of the optimised rotor (magnets and back iron, the axial length of
     Eq. 12), beside Eq. 6 for one 10 N m unit and Table 1's prototype value."""
     run = run if run is not None else design()
@@ -247,10 +252,10 @@ def rotor_inertia(run: DesignRun | None = None) -> dict[str, float]:
     setup = default_setup()
     return {"fe_design": float(run.length * (j_mag + j_iron)),
             "magnets": float(run.length * j_mag), "iron": float(run.length * j_iron),
-            "eq6_unit": float(springs.rotor_inertia(AMPLITUDE, 2)),
+            "eq6_unit": float(spring_inertia.rotor_inertia(AMPLITUDE, 2)),
             "table1": float(setup.spring.prototype_rotor_inertia),
             "magnet_volume": float(run.length * dsp.magnet_area(g)),
-            "eq6_magnet_volume": float(springs.magnet_energy(AMPLITUDE, 2)
+            "eq6_magnet_volume": float(spring_inertia.magnet_energy(AMPLITUDE, 2)
                                        / (setup.magnet.utilisation
                                           * setup.magnet.energy_density))}
 
@@ -270,7 +275,7 @@ def end_effect(recompute: bool = False) -> m3d.EndEffect:
 FEMM_SCRIPT = cache.RESULTS.parent / "femm" / "optimised_unit.lua"  # written by reproduce
 
 
-def femm_export(run: DesignRun | None = None) -> str:
+def femm_export(run: ComponentDesignRun | None = None) -> str:
     """The optimised unit as a FEMM 4.2 Lua script (:mod:`ams.fem.design.femm_lua`): its axial
     length (m) as FEMM's depth, the 36 rotor angles (rad) of the design, 0.5 mm mesh."""
     from ..fem.design.femm_lua import femm_script
@@ -279,7 +284,7 @@ def femm_export(run: DesignRun | None = None) -> str:
     return femm_script(geometry_of(run), run.length, run.angles)
 
 
-def field_picture(run: DesignRun | None = None, angle: float = np.pi / 4) -> dict:
+def field_picture(run: ComponentDesignRun | None = None, angle: float = np.pi / 4) -> dict:
     """One field solve of the optimised unit at rotor ``angle`` (rad) on the design mesh,
     for a picture: node ``xy`` (m, global), ``tri``, per-triangle ``b`` (|B|, T), nodal
     potential ``a`` (Wb/m) and the geometry."""
@@ -334,22 +339,3 @@ def reproduce() -> None:
     FEMM_SCRIPT.write_text(femm_export())
 
 
-__all__ = [
-    "FEMM_SCRIPT",
-    "DesignRun",
-    "Sunk",
-    "comparison",
-    "comparison_rows",
-    "design",
-    "end_effect",
-    "femm_export",
-    "field_picture",
-    "fourbar_target",
-    "reproduce",
-    "rotor_inertia",
-    "scorecard_values",
-    "sine_space",
-    "sunk",
-    "table4",
-    "two_harmonic",
-]

@@ -14,9 +14,6 @@ from ..core.params import default_setup
 from ..drivetrain import linkage
 from ..drivetrain import model as drivetrain
 
-__all__ = ["DEMO_DESIGN", "DEMO_SAMPLE_TIME", "DaeVsOde", "dae_vs_ode", "inertial_ripple",
-           "reproduce", "scorecard_values", "table2_sizes"]
-
 #: The demonstration of the DAE against the ODE: a sinusoidal spring (A = 15 N m,
 #: phi = 0.1 rad) on the crank, 500 intervals of 0.5 ms, theta_init = 3.3 rad.
 DEMO_DESIGN = (15.0, 0.1)
@@ -43,8 +40,10 @@ def table2_sizes(theta_init: float = DEMO_THETA_INIT) -> dict[str, int]:
     """Sizes of the CasADi DAE (Table 2): differential, algebraic, input, output."""
     fns = drivetrain.model_functions(drivetrain.DrivetrainConfig(theta_init=theta_init),
                                      default_setup())
-    return {"x": fns.f_ode.size1_in(0), "z": fns.f_ode.size1_in(1),
-            "u": fns.f_ode.size1_in(2), "y": fns.h.size1_out(0)}
+    f_ode, h = fns.f_ode, fns.h
+    assert f_ode is not None and h is not None, "the DAE of Table 2 is the four-bar's"
+    return {"x": f_ode.size1_in(0), "z": f_ode.size1_in(1),
+            "u": f_ode.size1_in(2), "y": h.size1_out(0)}
 
 
 @dataclass(frozen=True)

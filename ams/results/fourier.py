@@ -12,10 +12,7 @@ import numpy as np
 
 from ..drivetrain import targets
 from ..springs import fourier
-from ..springs import models as springs
-
-__all__ = ["SLIDER", "built_spring", "fourbar_example", "nonuniform_example", "reproduce",
-           "scorecard_values", "slider_example"]
+from ..springs.kinds import preset_energy
 
 #: The slider-crank example: crank and rod length (m), slider mass (kg), speed (RPM).
 SLIDER = {"crank": 0.05, "rod": 0.15, "mass": 2.0, "rpm": 600.0}
@@ -53,7 +50,8 @@ def fourbar_example(rpm: float = 600.0) -> dict:
 def nonuniform_example(n: int = 200, mean: float = 2.0, seed: int = 7) -> dict:
     """The slider target at ``n`` random angles plus a constant ``mean`` torque (N m): the
     warning the decomposition raises, the recovered mean (N m), the largest difference of
-    the first six amplitudes against the uniform fit (N m) and the three-unit spring."""
+    the first six amplitudes against the uniform fit (N m) and the three-unit spring
+    (its kind, and its ``amplitudes`` in N m)."""
     s = SLIDER
     rng = np.random.default_rng(seed)
     theta = np.sort(rng.uniform(0, 2 * np.pi, n))
@@ -63,9 +61,10 @@ def nonuniform_example(n: int = 200, mean: float = 2.0, seed: int = 7) -> dict:
         warnings.simplefilter("always")
         dec = fourier.decompose(theta, target, max_order=12)
     uniform = slider_example()["dec"]
+    spring, design = fourier.units(dec, n_units=3)
     return {"warning": str(caught[0].message), "mean": dec.mean,
             "diff": float(np.max(np.abs(dec.amplitudes[:6] - uniform.amplitudes[:6]))),
-            "spring": fourier.units(dec, n_units=3)}
+            "spring": spring, "amplitudes": tuple(float(a) for a in design[0::2])}
 
 
 def built_spring(n_units: int = 3) -> dict[str, float]:
@@ -75,7 +74,7 @@ def built_spring(n_units: int = 3) -> dict[str, float]:
     spring = fourier.units(slider_example()["dec"], n_units=n_units)
     ratio = targets.slider_crank_velocity_ratio(THETA, s["crank"], s["rod"])
     kinetic = 0.5 * s["mass"] * (ratio * _omega(s["rpm"])) ** 2
-    return {"preset": springs.preset_energy(spring), "kinetic_swing": float(np.ptp(kinetic))}
+    return {"preset": preset_energy(*spring), "kinetic_swing": float(np.ptp(kinetic))}
 
 
 def scorecard_values(recompute: bool = False) -> dict[str, float]:

@@ -6,14 +6,15 @@ from __future__ import annotations
 import numpy as np
 
 from ..repro.scorecard import paper_value
-from ..springs import models as springs
-
-__all__ = [
-    "PAPER_SINE_AMPLITUDE", "PAPER_SINE_ORDER", "SETTING_RPM", "inertia_readings",
-    "inertia_table", "preset_summary", "prototype_settings", "prototype_summary",
-    "reachable", "reproduce", "scorecard_values", "setting_time",
-    "single_unit_preset_energy",
-]
+from ..springs.inertia import MAGNET_ENERGY_READINGS, magnet_energy, rotor_inertia
+from ..springs.kinds import preset_energy
+from ..springs.prototype import (
+    PROTOTYPE_AMPLITUDES,
+    prototype_harmonics,
+    prototype_reachable,
+    prototype_torque,
+)
+from ..springs.series import FourierSeriesSpring
 
 #: Optimised sinusoidal spring of Sec. 3.3, used to check the Eq. 6 law on its own.
 PAPER_SINE_AMPLITUDE = 18.7  # N m
@@ -27,10 +28,10 @@ def inertia_readings(amplitude: float = PAPER_SINE_AMPLITUDE, order: int = PAPER
     """Eq. 6 under each reading of ``E_magnet``: energy in J and inertia in kg m^2."""
     return {
         reading: {
-            "energy": float(springs.magnet_energy(amplitude, order, reading)),
-            "inertia": float(springs.rotor_inertia(amplitude, order, reading)),
+            "energy": float(magnet_energy(amplitude, order, reading)),
+            "inertia": float(rotor_inertia(amplitude, order, reading)),
         }
-        for reading in springs.MAGNET_ENERGY_READINGS
+        for reading in MAGNET_ENERGY_READINGS
     }
 
 
@@ -40,18 +41,18 @@ def prototype_settings() -> dict[str, dict[str, float]]:
     out = {}
     for name, (p1, p2) in {"max": (0.0, 0.0), "min": (0.0, np.pi / 2)}.items():
         theta = np.linspace(0.0, 2 * np.pi, 7201)
-        torque = springs.prototype_torque(theta, p1, p2)
+        torque = prototype_torque(theta, p1, p2)
         out[name] = {
             "peak": float(np.max(np.abs(torque))),
-            "preset_energy": springs.preset_energy(springs.prototype_harmonics(p1, p2)),
+            "preset_energy": preset_energy(*prototype_harmonics(p1, p2)),
         }
     return out
 
 
 def single_unit_preset_energy() -> float:
     """Pre-set energy in J of moving one prototype unit alone (Sec. 5.3's 50 % case)."""
-    unit = springs.FourierSpring((2, 4), springs.PROTOTYPE_AMPLITUDES, (0.0, 0.0))
-    return springs.preset_energy(unit)
+    (a2, a4) = PROTOTYPE_AMPLITUDES
+    return preset_energy(FourierSeriesSpring((2, 4), polar=True), (a2, 0.0, a4, 0.0))
 
 
 def setting_time(periods: float, rpm: float = SETTING_RPM) -> float:
@@ -65,7 +66,7 @@ def scorecard_values(recompute: bool = False) -> dict[str, float]:
     settings = prototype_settings()
     return {
         "eq6.rotor_inertia": float(
-            springs.rotor_inertia(PAPER_SINE_AMPLITUDE, PAPER_SINE_ORDER)
+            rotor_inertia(PAPER_SINE_AMPLITUDE, PAPER_SINE_ORDER)
         ),
         "prototype.min_setting_peak": settings["min"]["peak"],
         "preset.energy": settings["max"]["preset_energy"],
@@ -94,14 +95,14 @@ def prototype_summary() -> dict[str, float]:
     paper = paper_value("prototype.min_setting_peak")
     return {"min_peak": s["min"]["peak"], "paper_min": paper,
             "min_gap": s["min"]["peak"] - paper, "max_peak": s["max"]["peak"],
-            "bound": 2 * sum(springs.PROTOTYPE_AMPLITUDES)}
+            "bound": 2 * sum(PROTOTYPE_AMPLITUDES)}
 
 
 def reachable(n: int = 181) -> dict[str, np.ndarray | float]:
     """What the prototype can reach over phase differences ``d`` in [0, pi/2] (rad): the
     2nd- and 4th-order amplitudes and the peak (N m), and the smallest peak and its d."""
     d = np.linspace(0, np.pi / 2, n)
-    reach = springs.prototype_reachable(d)
+    reach = prototype_reachable(d)
     i = int(np.argmin(reach["peak"]))
     return {"d": d, **reach, "min_peak": float(reach["peak"][i]), "d_min": float(d[i])}
 
@@ -112,6 +113,6 @@ def preset_summary() -> dict[str, float]:
     e = prototype_settings()["max"]["preset_energy"]
     paper = paper_value("preset.energy")
     return {"aligned": e, "paper": paper, "gap": 100 * (e / paper - 1),
-            "barrier": 2 * springs.PROTOTYPE_AMPLITUDES[0],
+            "barrier": 2 * PROTOTYPE_AMPLITUDES[0],
             "single": single_unit_preset_energy(),
             "time_low": setting_time(2), "time_high": setting_time(4)}

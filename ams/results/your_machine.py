@@ -23,9 +23,6 @@ from ..design.run import DesignRun
 from ..repro import cache
 from . import component_design
 
-__all__ = ["JOBS", "PRESS", "SWEEP_ROOT", "machine", "press", "reproduce",
-           "scorecard_values"]
-
 PRESS = ROOT / "examples" / "press.toml"
 SWEEP_ROOT = ROOT / ".cache" / "sweeps" / "machine_press"
 JOBS = 2

@@ -21,10 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.checks import check_instance, check_number, check_vector
+from ..core.checks import check_number
 from .encoder import Encoder, SpeedEstimator
-
-__all__ = ["PIGains", "SpeedController", "design_gains"]
 
 
 @dataclass(frozen=True)
@@ -37,30 +35,19 @@ class PIGains:
     tracking_time: float = 0.01
 
     def __post_init__(self) -> None:
-        check_number("kp (N m s/rad)", self.kp, allow_zero=True)
-        check_number("ki (N m/rad)", self.ki, allow_zero=True)
-        check_number("tracking_time (s)", self.tracking_time)
-        for name in ("kp", "ki"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v >= 0):
-                raise ValueError(f"{name} must be a finite gain >= 0, got {v!r}")
-        if not (np.isfinite(self.tracking_time) and self.tracking_time > 0):
-            raise ValueError(f"tracking_time must be positive (s), got {self.tracking_time!r}")
+        for name, value, allow_zero in (("kp (N m s/rad)", self.kp, True),
+                                        ("ki (N m/rad)", self.ki, True),
+                                        ("tracking_time (s)", self.tracking_time, False)):
+            check_number(name, value, allow_zero=allow_zero)
 
 
 def design_gains(bandwidth: float, inertia: float, ratio: float = 4.0) -> PIGains:
     """PI gains for a speed loop of crossover ``bandwidth`` Hz on an inertia (kg m^2):
     ``Kp = J omega_c``, integral corner a factor ``ratio`` below the crossover
     (``Ki = Kp omega_c / ratio``), anti-windup tracking time ``T_i = Kp / Ki``."""
-    check_number("bandwidth (Hz)", bandwidth)
-    check_number("inertia (kg m^2)", inertia)
-    check_number("ratio (-)", ratio)
-    if not (np.isfinite(bandwidth) and bandwidth > 0):
-        raise ValueError(f"bandwidth must be positive (Hz), got {bandwidth!r}")
-    if not (np.isfinite(inertia) and inertia > 0):
-        raise ValueError(f"inertia must be positive (kg m^2), got {inertia!r}")
-    if not (np.isfinite(ratio) and ratio > 0):
-        raise ValueError(f"ratio must be positive, got {ratio!r}")
+    for name, value in (("bandwidth (Hz)", bandwidth), ("inertia (kg m^2)", inertia),
+                        ("ratio (-)", ratio)):
+        check_number(name, value)
     wc = 2 * math.pi * bandwidth
     kp = inertia * wc
     ki = kp * wc / ratio
@@ -73,27 +60,14 @@ class SpeedController:
     ``reference`` and ``feedforward``: (steps,) arrays at the controller rate (rad/s,
     N m). The logs ``torque`` (the command after saturation, what the drive reports
     as measured torque), ``speed`` (the estimate) and ``saturated`` fill as it runs.
+    Built by :func:`ams.rig.run.run_rig` from checked settings and signals.
     """
 
     def __init__(self, gains: PIGains, reference: np.ndarray, feedforward: np.ndarray,
                  sample_time: float, torque_limit: float, encoder: Encoder | None = None,
                  cutoff: float = 150.0) -> None:
-        check_instance("gains", gains, PIGains)
-        reference = check_vector("reference (rad/s)", reference)
-        feedforward = check_vector("feedforward (N m)", feedforward, size=reference.size)
-        check_number("sample_time (s)", sample_time)
-        check_number("torque_limit (N m)", torque_limit)
-        if encoder is not None:
-            check_instance("encoder", encoder, Encoder)
         ref = np.asarray(reference, dtype=float)
         ff = np.asarray(feedforward, dtype=float)
-        if ref.ndim != 1 or ff.shape != ref.shape:
-            raise ValueError(f"reference and feedforward must be equal-length vectors, got "
-                             f"{ref.shape} and {ff.shape}")
-        if not (np.all(np.isfinite(ref)) and np.all(np.isfinite(ff))):
-            raise ValueError("reference and feedforward must be finite")
-        if not (np.isfinite(torque_limit) and torque_limit > 0):
-            raise ValueError(f"torque_limit must be positive (N m), got {torque_limit!r}")
         self.gains = gains
         self.estimator = SpeedEstimator(encoder or Encoder(), sample_time, cutoff)
         self.sample_time = float(sample_time)

@@ -19,8 +19,6 @@ import numpy as np
 
 from ..core.checks import check_number
 
-__all__ = ["DriveCycle"]
-
 
 @dataclass(frozen=True)
 class DriveCycle:
@@ -33,16 +31,13 @@ class DriveCycle:
     tolerance: float = 0.1
 
     def __post_init__(self) -> None:
-        check_number("rpm (RPM)", self.rpm)
-        check_number("revolutions", self.revolutions)
-        check_number("ramp_fraction (of a rotation)", self.ramp_fraction)
-        check_number("tolerance (fraction)", self.tolerance, allow_zero=True, at_most=1.0)
-        if not (np.isfinite(self.rpm) and self.rpm > 0):
-            raise ValueError(f"rpm must be positive, got {self.rpm!r}")
-        if not (np.isfinite(self.ramp_fraction) and self.ramp_fraction > 0):
-            raise ValueError(f"ramp_fraction must be positive (of a rotation), got "
-                             f"{self.ramp_fraction!r}")
-        if not (np.isfinite(self.revolutions) and self.revolutions > 2 * self.ramp_fraction):
+        for name, value, allow_zero in (("rpm (RPM)", self.rpm, False),
+                                        ("revolutions", self.revolutions, False),
+                                        ("ramp_fraction (of a rotation)", self.ramp_fraction,
+                                         False),
+                                        ("tolerance (fraction)", self.tolerance, True)):
+            check_number(name, value, allow_zero=allow_zero)
+        if not self.revolutions > 2 * self.ramp_fraction:
             raise ValueError(f"revolutions = {self.revolutions!r} is shorter than the two ramps "
                              f"(2 x ramp_fraction = 2 x {self.ramp_fraction} rotation): the "
                              "cycle must be longer")

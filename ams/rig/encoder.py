@@ -15,24 +15,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.checks import check_instance, check_integer, check_number
-
-__all__ = ["DEFAULT_CPR", "Encoder", "SpeedEstimator"]
-
 DEFAULT_CPR = 8192
 
 
 @dataclass(frozen=True)
 class Encoder:
-    """Incremental encoder with ``cpr`` counts per revolution, zeroed at t = 0."""
+    """Incremental encoder with ``cpr`` counts per revolution, zeroed at t = 0 (built by
+    :func:`ams.rig.run.run_rig` from the checked :class:`~ams.rig.run.RigSettings`)."""
 
     cpr: int = DEFAULT_CPR
-
-    def __post_init__(self) -> None:
-        check_integer("cpr (counts per revolution)", self.cpr, low=1, high=2**31)
-        if isinstance(self.cpr, bool) or int(self.cpr) != self.cpr or self.cpr < 1:
-            raise ValueError(f"cpr must be an integer >= 1 (counts per revolution), "
-                             f"got {self.cpr!r}")
 
     @property
     def resolution(self) -> float:
@@ -52,22 +43,15 @@ class Encoder:
 class SpeedEstimator:
     """Speed from encoder counts: difference over one sample of ``sample_time`` s,
     then a first-order low-pass of ``cutoff`` Hz. Call :meth:`update` once per
-    sample with the count; :meth:`reset` before a run."""
+    sample with the count; :meth:`reset` before a run. Built by the controller from
+    checked settings (:class:`ams.rig.run.RigSettings` keeps ``cutoff`` below the
+    Nyquist frequency ``0.5 / sample_time``)."""
 
     encoder: Encoder
     sample_time: float
     cutoff: float = 150.0
 
     def __post_init__(self) -> None:
-        check_instance("encoder", self.encoder, Encoder)
-        check_number("sample_time (s)", self.sample_time)
-        check_number("cutoff (Hz)", self.cutoff)
-        if not (np.isfinite(self.sample_time) and self.sample_time > 0):
-            raise ValueError(f"sample_time must be positive (s), got {self.sample_time!r}")
-        if not (np.isfinite(self.cutoff) and 0 < self.cutoff < 0.5 / self.sample_time):
-            raise ValueError(f"cutoff must be in (0, Nyquist = 0.5 / sample_time = "
-                             f"{0.5 / self.sample_time} Hz), "
-                             f"got {self.cutoff!r}")
         self.gain = 1.0 - math.exp(-2 * math.pi * self.cutoff * self.sample_time)
         self._scale = self.encoder.resolution / self.sample_time
         self.reset()

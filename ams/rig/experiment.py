@@ -22,15 +22,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core import metrics
-from ..core.checks import check_finite, check_instance
+from ..core.checks import check_bool, check_instance
 from ..core.params import Setup
 from ..ocp import OcpResult
 from .cycle import DriveCycle
 from .model_link import MINIMAL_SETTING, nearest_setting, result_config, speed_bounds_on_grid
 from .run import RigRun, RigSettings, run_rig
-
-__all__ = ["CASES", "EXPERIMENT_RPMS", "Case", "CaseInputs", "case_inputs", "reductions",
-           "run_case", "speed_violation"]
 
 #: Sec. 5.1: 350-600 RPM in steps of 50 RPM.
 EXPERIMENT_RPMS = (350.0, 400.0, 450.0, 500.0, 550.0, 600.0)
@@ -38,13 +35,17 @@ EXPERIMENT_RPMS = (350.0, 400.0, 450.0, 500.0, 550.0, 600.0)
 
 @dataclass(frozen=True)
 class Case:
-    """One row of Table 5: which parts of the drive are used."""
+    """One row of Table 5: which parts of the drive are used (flags, no units)."""
 
     name: str
     feedback: bool
     feedforward: bool
     optimised_reference: bool
     optimised_angles: bool
+
+    def __post_init__(self) -> None:
+        for name in ("feedback", "feedforward", "optimised_reference", "optimised_angles"):
+            check_bool(name, getattr(self, name))
 
 
 CASES = (
@@ -73,7 +74,6 @@ def case_inputs(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult,
     """The inputs of ``case`` from the two OCPs of its speed (minimal spring, and
     co-design), resampled to the controller rate (feed-forward held, reference
     interpolated linearly)."""
-    _check_case(case, ocp_minimal, ocp_ams, settings)
     cfg_ts = float(ocp_minimal.time[1] - ocp_minimal.time[0])
     factor = int(round(cfg_ts * settings.rate))
     if factor < 1 or abs(factor / settings.rate - cfg_ts) > 1e-12:
@@ -93,18 +93,13 @@ def case_inputs(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult,
     return CaseInputs(ref, ff, design, lb, ub)
 
 
-def _check_case(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult,
-                settings: RigSettings) -> None:
-    check_instance("case", case, Case)
-    check_instance("ocp_minimal", ocp_minimal, OcpResult)
-    check_instance("ocp_ams", ocp_ams, OcpResult)
-    check_instance("settings", settings, RigSettings)
-
-
 def run_case(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult, settings: RigSettings,
              setup: Setup | None = None) -> tuple[RigRun, CaseInputs]:
     """Run one case of Table 5 on the rig; returns the run and its inputs."""
-    _check_case(case, ocp_minimal, ocp_ams, settings)
+    for name, value, kind in (("case", case, Case), ("ocp_minimal", ocp_minimal, OcpResult),
+                              ("ocp_ams", ocp_ams, OcpResult), ("settings", settings, RigSettings),
+                              ("setup", setup, (Setup, type(None)))):
+        check_instance(name, value, kind)
     inputs = case_inputs(case, ocp_minimal, ocp_ams, settings)
     run = run_rig(inputs.reference, inputs.feedforward, inputs.design, settings, setup,
                   feedback=case.feedback)
@@ -114,8 +109,6 @@ def run_case(case: Case, ocp_minimal: OcpResult, ocp_ams: OcpResult, settings: R
 def speed_violation(run: RigRun, inputs: CaseInputs) -> tuple[float, float]:
     """Share of samples whose measured speed is outside the bounds, and the largest
     excursion beyond them (rad/s)."""
-    check_instance("run", run, RigRun)
-    check_instance("inputs", inputs, CaseInputs)
     w = run.omega_meas
     lb, ub = inputs.lower[:w.size], inputs.upper[:w.size]
     excess = np.maximum(lb - w, 0.0) + np.maximum(w - ub, 0.0)
@@ -124,10 +117,6 @@ def speed_violation(run: RigRun, inputs: CaseInputs) -> tuple[float, float]:
 
 def reductions(before: np.ndarray, after: np.ndarray) -> np.ndarray:
     """Reductions in % of ``after`` against ``before`` (elementwise)."""
-    before = check_finite("before", before)
-    after = check_finite("after", after)
-    if before.shape != after.shape:
-        raise ValueError(f"before and after must have one shape, got {before.shape} and "
-                         f"{after.shape}")
+    before, after = np.asarray(before, dtype=float), np.asarray(after, dtype=float)
     return np.array([metrics.reduction(float(b), float(a)) for b, a in
                      zip(np.ravel(before), np.ravel(after), strict=True)]).reshape(np.shape(before))

@@ -35,22 +35,12 @@ import numpy as np
 from scipy.signal import lfilter
 from scipy.sparse.linalg import LinearOperator, svds
 
-from ..core.checks import (
-    ArgumentTypeError,
-    check_finite,
-    check_instance,
-    check_integer,
-    check_number,
-    check_vector,
-)
+from ..core.checks import check_instance, check_integer, check_number, check_vector
 from ..core.params import Setup, default_setup
 from ..drivetrain import sim
 from . import plant
 from .plant import Mismatches
-from .run import MAX_TORQUE, RigSettings, check_speeds, run_rig
-
-__all__ = ["IlcHistory", "IlcSettings", "convergence_factor", "learning_gain", "lifted_model",
-           "run_ilc", "spectral_norm", "ZeroPhaseFilter"]
+from .run import MAX_SPEED, MAX_TORQUE, RigSettings, run_rig
 
 
 @dataclass(frozen=True)
@@ -66,21 +56,14 @@ class IlcSettings:
     q_cutoff: float = 50.0
 
     def __post_init__(self) -> None:
-        check_integer("block (samples)", self.block, low=1, high=10**6)
-        check_number("weight (-)", self.weight)
-        check_integer("iterations", self.iterations, low=1, high=10**4)
-        check_number("margin (fraction)", self.margin, allow_zero=True, at_most=0.99)
-        check_number("q_cutoff (Hz)", self.q_cutoff)
-        if not (np.isfinite(self.q_cutoff) and self.q_cutoff > 0):
-            raise ValueError(f"q_cutoff must be positive (Hz), got {self.q_cutoff!r}")
-        if isinstance(self.block, bool) or int(self.block) != self.block or self.block < 1:
-            raise ValueError(f"block must be an integer >= 1 (samples), got {self.block!r}")
-        if not (np.isfinite(self.weight) and self.weight > 0):
-            raise ValueError(f"weight must be positive, got {self.weight!r}")
-        if int(self.iterations) != self.iterations or self.iterations < 1:
-            raise ValueError(f"iterations must be an integer >= 1, got {self.iterations!r}")
-        if not 0 <= self.margin < 1:
-            raise ValueError(f"margin must be in [0, 1), got {self.margin!r}")
+        for name, count, high in (("block (samples)", self.block, 10**6),
+                                  ("iterations", self.iterations, 10**4)):
+            check_integer(name, count, low=1, high=high)
+        for name, value, allow_zero, at_most in (
+                ("weight (-)", self.weight, False, None),
+                ("margin (fraction)", self.margin, True, 0.99),
+                ("q_cutoff (Hz)", self.q_cutoff, False, None)):
+            check_number(name, value, allow_zero=allow_zero, at_most=at_most)
 
 
 def _jacobians(rhs: ca.Function, ts: float, substeps: int) -> ca.Function:
@@ -100,20 +83,8 @@ def lifted_model(theta: np.ndarray, omega: np.ndarray, torque: np.ndarray,
     encoder without quantisation; speed filter; PI without saturation).
     ``mismatches``: the plant to linearise (default: none, the OCP's model);
     ``substeps``: RK4 substeps per sample of the linearised step (2, i.e. 1/8000 s,
-    is ample for a learning model and four times cheaper than the rig's 8)."""
-    theta = check_vector("theta (rad)", theta)
-    omega = check_speeds("omega (rad/s)", omega)
-    if omega.size != theta.size:
-        raise ValueError(f"omega must have the {theta.size} samples of theta, got {omega.size}")
-    torque = check_speeds("torque (N m)", torque, MAX_TORQUE)
-    if torque.size != theta.size:
-        raise ValueError(f"torque must have the {theta.size} samples of theta, got {torque.size}")
-    design = tuple(check_vector("design (rad)", design, size=2))
-    check_instance("settings", settings, RigSettings)
-    block = check_integer("block (samples)", block, low=1, high=theta.size)
-    if mismatches is not None:
-        check_instance("mismatches", mismatches, Mismatches)
-    substeps = check_integer("substeps", substeps, low=1, high=1024)
+    is ample for a learning model and four times cheaper than the rig's 8). Called by
+    :func:`run_ilc` with its checked arguments (vectors of n samples, ``block <= n``)."""
     s = setup if setup is not None else default_setup()
     m = mismatches if mismatches is not None else Mismatches()
     n = torque.size
@@ -150,23 +121,10 @@ def lifted_model(theta: np.ndarray, omega: np.ndarray, torque: np.ndarray,
     return out
 
 
-def _check_square(name: str, value: np.ndarray, size: int | None = None) -> np.ndarray:
-    arr = check_finite(name, value)
-    if arr.ndim != 2 or arr.shape[0] != arr.shape[1] or arr.size == 0 or \
-            (size is not None and arr.shape[0] != size):
-        want = f"{size} x {size}" if size is not None else "square"
-        raise ValueError(f"{name} must be a {want} matrix, got shape {arr.shape}")
-    return arr
-
-
 def spectral_norm(matvec: Callable[[np.ndarray], np.ndarray],
                   rmatvec: Callable[[np.ndarray], np.ndarray], size: int) -> float:
     """Largest singular value of a square operator given by its products (ARPACK),
     in the units of the operator (dimensionless for the ILC's error maps)."""
-    if not (callable(matvec) and callable(rmatvec)):
-        raise ArgumentTypeError(f"matvec and rmatvec must be callables, got {matvec!r}, "
-                                f"{rmatvec!r}")
-    size = check_integer("size", size, low=1, high=10**7)
     op = LinearOperator((size, size), matvec=matvec, rmatvec=rmatvec, dtype=float)
     return float(svds(op, k=1, return_singular_vectors=False, tol=1e-6,
                       random_state=0)[0])
@@ -175,8 +133,6 @@ def spectral_norm(matvec: Callable[[np.ndarray], np.ndarray],
 def learning_gain(p: np.ndarray, weight: float) -> np.ndarray:
     """Norm-optimal learning matrix ``L = (P^T P + s I)^{-1} P^T`` with
     ``s = weight sigma_max(P)^2``."""
-    p = _check_square("p", p)
-    check_number("weight (-)", weight)
     sigma = spectral_norm(lambda v: p @ v, lambda v: p.T @ v, p.shape[0])
     return np.linalg.solve(p.T @ p + weight * sigma**2 * np.eye(p.shape[1]), p.T)
 
@@ -185,17 +141,12 @@ def learning_gain(p: np.ndarray, weight: float) -> np.ndarray:
 class ZeroPhaseFilter:
     """The Q-filter: a first-order low-pass of ``cutoff`` Hz on a grid of
     ``sample_time`` s run forward and then backward, ``Q = F^T F`` (symmetric, so
-    zero phase; gain <= 1); an infinite cutoff is Q = I."""
+    zero phase; gain <= 1); an infinite cutoff is Q = I. Built by :func:`run_ilc` from
+    checked settings."""
 
     cutoff: float
     sample_time: float
 
-    def __post_init__(self) -> None:
-        if not (isinstance(self.cutoff, float | int) and self.cutoff == np.inf):
-            check_number("cutoff (Hz)", self.cutoff)
-        check_number("sample_time (s)", self.sample_time)
-        if not self.cutoff > 0:
-            raise ValueError(f"cutoff must be positive (Hz; inf: no filter), got {self.cutoff!r}")
 
     @property
     def coefficient(self) -> float:
@@ -212,9 +163,6 @@ def convergence_factor(p_true: np.ndarray, gain: np.ndarray, q: ZeroPhaseFilter)
     """``||Q (I - L P_true)||_2`` (dimensionless): below 1, the learned input converges
     monotonically in the 2-norm on the plant ``P_true`` (Bristow et al. 2006,
     lifted-system condition; Q symmetric, so the adjoint applies Q first)."""
-    p_true = _check_square("p_true", p_true)
-    gain = _check_square("gain", gain, p_true.shape[0])
-    check_instance("q", q, ZeroPhaseFilter)
     def mv(v: np.ndarray) -> np.ndarray:
         return q(v - gain @ (p_true @ v))
 
@@ -253,15 +201,19 @@ def run_ilc(reference: np.ndarray, feedforward: np.ndarray, theta: np.ndarray,
     ``settings`` (module doc; the torque noise is drawn anew every trial).
     ``reference``, ``feedforward``: the OCP's speed and torque at the controller
     rate; ``theta``: its crank angle there (rad)."""
-    reference = check_speeds("reference (rad/s)", reference)
-    feedforward = check_vector("feedforward (N m)", feedforward, size=reference.size)
+    reference = check_vector("reference (rad/s)", reference, bound=MAX_SPEED)
+    feedforward = check_vector("feedforward (N m)", feedforward, size=reference.size,
+                               bound=MAX_TORQUE)
     theta = check_vector("theta (rad)", theta, size=reference.size)
     design = tuple(check_vector("design (rad)", design, size=2))
-    check_instance("settings", settings, RigSettings)
-    if ilc is not None:
-        check_instance("ilc", ilc, IlcSettings)
+    for name, value, kind in (("settings", settings, RigSettings), ("ilc", ilc, IlcSettings),
+                              ("setup", setup, Setup)):
+        if value is not None or name == "settings":
+            check_instance(name, value, kind)
     c = ilc if ilc is not None else IlcSettings()
     n = reference.size
+    if c.block > n:
+        raise ValueError(f"ilc.block = {c.block} must be at most the {n} samples of reference")
     nb = n // c.block
     n_used = nb * c.block
     p_model = lifted_model(theta, reference, feedforward, design, settings, c.block, None,

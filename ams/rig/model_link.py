@@ -14,16 +14,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.checks import check_instance, check_integer, check_number, check_vector
+from ..core.checks import check_vector
 from ..drivetrain.model import DrivetrainConfig
-from ..ocp import MAX_INTERVALS, OcpConfig, OcpResult, SpeedBounds, config_from_dict, speed_bounds
+from ..ocp import OcpConfig, OcpResult, SpeedBounds, config_from_dict
+from ..ocp.bounds import speed_bounds
+from ..ocp.problem import MAX_INTERVALS
 from ..springs.kinds import NoSpring, PrototypeSpring
-from ..springs.models import PROTOTYPE_NPP
-
-__all__ = ["EXPERIMENT_REVOLUTIONS", "EXPERIMENT_THETA_INIT", "EXPERIMENT_TORQUE_LIMIT",
-           "MINIMAL_SETTING", "OCP_SAMPLE_TIME", "experiment_ocp_config", "linkage_config",
-           "nearest_setting",
-           "result_config", "speed_bounds_on_grid"]
+from ..springs.prototype import PROTOTYPE_NPP
 
 #: Sec. 5.1: eight rotations, 28.7 N m, theta_linkage(0) = pi rad.
 EXPERIMENT_REVOLUTIONS = 8.0
@@ -42,8 +39,7 @@ def nearest_setting(design: object, start: object = MINIMAL_SETTING) -> tuple[fl
     orders Npp and 2 Npp) repeats when its angle moves by 2 pi / Npp, and the two units
     are alike, so they may be swapped: the OCP may return any of these equal designs,
     and the rig is set to this one of them."""
-    d = check_vector("design (rad)", design, size=2)
-    s = check_vector("start (rad)", start, size=2)
+    d, s = np.asarray(design, dtype=float), np.asarray(start, dtype=float)
     period = 2 * np.pi / PROTOTYPE_NPP
     moved = min((pair + period * np.round((s - pair) / period) for pair in (d, d[::-1])),
                 key=lambda m: float(np.sum(np.abs(m - s))))
@@ -52,7 +48,6 @@ def nearest_setting(design: object, start: object = MINIMAL_SETTING) -> tuple[fl
 
 def linkage_config(theta_init: float = EXPERIMENT_THETA_INIT) -> DrivetrainConfig:
     """The drivetrain (Eq. 5, reduced) with no spring on the crank axle."""
-    check_number("theta_init (rad)", theta_init, positive=False)
     return DrivetrainConfig(theta_init=theta_init, spring=NoSpring())
 
 
@@ -61,11 +56,10 @@ def experiment_ocp_config(rpm: float, design: tuple[float, float] | None = None,
     """The OCP (Eq. 7-8) of the experiment at ``rpm`` with the prototype spring of
     Eq. 13: ``design`` fixes the unit angles (rad; None: optimise them, multistart
     of ``starts``). The horizon is OcpConfig's default, (revolutions + 1/2) periods
-    of the mean speed, so that the quarter-rotation ramps fit."""
-    check_number("rpm (RPM)", rpm)
+    of the mean speed, so that the quarter-rotation ramps fit (the numbers are checked
+    by :class:`~ams.ocp.OcpConfig`)."""
     if design is not None:
         design = tuple(check_vector("design (rad)", design, size=2))
-    starts = check_integer("starts", starts, low=1, high=1000)
     d = None if design is None else (float(design[0]), float(design[1]))
     return OcpConfig(rpm=rpm, theta_init=EXPERIMENT_THETA_INIT, spring=PrototypeSpring(),
                      design=d, revolutions=EXPERIMENT_REVOLUTIONS, sample_time=OCP_SAMPLE_TIME,
@@ -78,8 +72,6 @@ def speed_bounds_on_grid(config: OcpConfig, factor: int) -> tuple[np.ndarray, np
     """The OCP's speed bounds (Eq. 8b, time basis) at the ``factor`` times finer
     controller grid of the same horizon: lower and upper bound (rad/s) at the
     ``factor N + 1`` instants."""
-    check_instance("config", config, OcpConfig)
-    factor = check_integer("factor", factor, low=1, high=10**4)
     if config.n * factor > MAX_INTERVALS:
         raise ValueError(f"factor = {factor} makes a grid of {config.n * factor} intervals "
                          f"(N = {config.n}), more than {MAX_INTERVALS}")
@@ -92,5 +84,4 @@ def speed_bounds_on_grid(config: OcpConfig, factor: int) -> tuple[np.ndarray, np
 
 def result_config(result: OcpResult) -> OcpConfig:
     """The OCP settings that produced ``result``."""
-    check_instance("result", result, OcpResult)
     return config_from_dict(result.config)

@@ -21,22 +21,23 @@ States: rigid ``(theta_motor, omega_motor, W, L)``; with compliance
 work of the motor torque on the motor shaft (J) and ``L`` the energy dissipated by
 all friction (J), integrated along with the motion so that every run can be
 checked against the energy balance ``W = dE_kin + dU_spring + dU_coupling + L``.
-Input: the torque the motor applies (N m). SI units, angles in rad.
+Input: the torque the motor applies (N m). SI units, angles in rad. The settings are
+checked where they are built (:class:`Mismatches`, :func:`plant_parameters`); the
+functions of the plant take what those return as given.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
 from functools import cache
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
-from ..core import backend as bk
 from ..core.checks import (
     MAX_ORDER,
     check_bool,
-    check_finite,
     check_instance,
     check_integer,
     check_number,
@@ -45,17 +46,14 @@ from ..core.checks import (
 from ..core.params import Setup, default_setup
 from ..drivetrain import linkage as lk
 from ..drivetrain import model as drivetrain
-from ..springs import models as springs
+from ..springs.prototype import PROTOTYPE_AMPLITUDES, PROTOTYPE_NPP, PrototypeSpring
+from ..springs.sine import sine_unit_energy, sine_unit_torque
 from .model_link import EXPERIMENT_THETA_INIT, linkage_config
-
-__all__ = ["ALL_MISMATCHES", "MISMATCH_NAMES", "NO_MISMATCHES", "Mismatches", "N_PARAMS",
-           "initial_state", "kinetic_energy", "max_substep", "plant_parameters", "plant_rhs",
-           "spring_energy", "spring_torque", "stored_energy"]
 
 MISMATCH_NAMES = ("compliance", "coulomb", "amplitude_spread", "theta_offset", "ripple")
 #: Length of the plant's parameter vector (see :func:`plant_parameters`).
 N_PARAMS = 13
-ORDERS = tuple(j * springs.PROTOTYPE_NPP for j in (1, 2))
+ORDERS = tuple(j * PROTOTYPE_NPP for j in (1, 2))
 
 
 @dataclass(frozen=True)
@@ -92,31 +90,22 @@ class Mismatches:
         check_number("theta_init_error (rad)", self.theta_init_error, positive=False)
         check_integer("ripple_order", self.ripple_order, low=1, high=MAX_ORDER)
         check_integer("seed", self.seed, low=0, high=2**63)
-        for name in ("stiffness", "coulomb_speed"):
-            if not (np.isfinite(getattr(self, name)) and getattr(self, name) > 0):
-                raise ValueError(f"{name} must be positive and finite, got {getattr(self, name)!r}")
-        for name in ("coupling_damping", "coulomb_torque", "ripple_amplitude", "noise_std"):
-            if not (np.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
-                raise ValueError(f"{name} must be >= 0 and finite, got {getattr(self, name)!r}")
-        if len(self.unit_scale) != 2 or not all(np.isfinite(s) and s > 0
-                                                for s in self.unit_scale):
+        if not all(s > 0 for s in self.unit_scale):
             raise ValueError(f"unit_scale must be two positive factors, got {self.unit_scale!r}")
-        if not np.isfinite(self.theta_init_error):
-            raise ValueError(f"theta_init_error must be finite, got {self.theta_init_error!r}")
-        if int(self.ripple_order) != self.ripple_order or self.ripple_order < 1:
-            raise ValueError(f"ripple_order must be an integer >= 1, got {self.ripple_order!r}")
 
     def only(self, name: str) -> Mismatches:
         """These sizes with only mismatch ``name`` switched on."""
         if name not in MISMATCH_NAMES:
             raise ValueError(f"mismatch must be one of {MISMATCH_NAMES}, got {name!r}")
-        return replace(self, **{n: n == name for n in MISMATCH_NAMES})
+        switches: dict[str, Any] = {n: n == name for n in MISMATCH_NAMES}
+        return replace(self, **switches)
 
     def without(self, name: str) -> Mismatches:
         """These settings with mismatch ``name`` switched off."""
         if name not in MISMATCH_NAMES:
             raise ValueError(f"mismatch must be one of {MISMATCH_NAMES}, got {name!r}")
-        return replace(self, **{name: False})
+        off: dict[str, Any] = {name: False}
+        return replace(self, **off)
 
     @property
     def active(self) -> tuple[str, ...]:
@@ -129,7 +118,8 @@ class Mismatches:
 
 
 NO_MISMATCHES = Mismatches()
-ALL_MISMATCHES = Mismatches(**{n: True for n in MISMATCH_NAMES})
+ALL_MISMATCHES = Mismatches(compliance=True, coulomb=True, amplitude_spread=True,
+                            theta_offset=True, ripple=True)
 
 
 def plant_parameters(design: tuple[float, float], mismatches: Mismatches,
@@ -138,60 +128,48 @@ def plant_parameters(design: tuple[float, float], mismatches: Mismatches,
     (A2, A4) of unit 1 and of unit 2 (N m, Eq. 13); true theta_init (rad); Coulomb
     torque (N m) and smoothing speed (rad/s); ripple amplitude (N m) and order;
     coupling stiffness (N m/rad) and damping (N m s/rad)."""
-    design = check_vector("design (rad)", design, size=2)
+    phases = check_vector("design (rad)", design, size=2)
     check_instance("mismatches", mismatches, Mismatches)
     check_number("theta_init (rad)", theta_init, positive=False)
     m = mismatches
-    a2, a4 = springs.PROTOTYPE_AMPLITUDES
+    a2, a4 = PROTOTYPE_AMPLITUDES
     s1, s2 = m.unit_scale if m.amplitude_spread else (1.0, 1.0)
     return np.array([
-        float(design[0]), float(design[1]), a2 * s1, a4 * s1, a2 * s2, a4 * s2,
+        float(phases[0]), float(phases[1]), a2 * s1, a4 * s1, a2 * s2, a4 * s2,
         theta_init + (m.theta_init_error if m.theta_offset else 0.0),
         m.coulomb_torque if m.coulomb else 0.0, m.coulomb_speed,
         m.ripple_amplitude if m.ripple else 0.0, float(m.ripple_order),
         m.stiffness, m.coupling_damping])
 
 
-def spring_torque(theta: object, par: object) -> object:
-    """Spring torque on the motor shaft in N m (Eq. 13 with per-unit amplitudes)."""
-    if not bk.is_symbolic(theta, par):
-        theta = check_finite("theta (rad)", theta)
-        par = check_vector("par", par, size=N_PARAMS)
+def spring_torque(theta: Any, par: Any) -> Any:
+    """Spring torque on the motor shaft in N m, numpy or CasADi: Eq. 13 with the
+    amplitudes of each unit (the sine units of :mod:`ams.springs.sine`, summed unit by
+    unit)."""
     total = 0 * theta
     for unit in range(2):
         for j, n in enumerate(ORDERS):
-            total = total + par[2 + 2 * unit + j] * _sin(n * (theta + par[unit]))
+            total = total + sine_unit_torque(theta, par[2 + 2 * unit + j], n, par[unit])
     return total
 
 
-def spring_energy(theta: object, par: object) -> object:
+def spring_energy(theta: Any, par: Any) -> Any:
     """Spring potential energy in J (-dU/dtheta = :func:`spring_torque`)."""
-    if not bk.is_symbolic(theta, par):
-        theta = check_finite("theta (rad)", theta)
-        par = check_vector("par", par, size=N_PARAMS)
     total = 0 * theta
     for unit in range(2):
         for j, n in enumerate(ORDERS):
-            total = total + par[2 + 2 * unit + j] / n * (1 + _cos(n * (theta + par[unit])))
+            total = total + sine_unit_energy(theta, par[2 + 2 * unit + j], n, par[unit])
     return total
 
 
-def _sin(x: object) -> object:
-    return ca.sin(x) if isinstance(x, ca.SX | ca.MX) else np.sin(x)
-
-
-def _cos(x: object) -> object:
-    return ca.cos(x) if isinstance(x, ca.SX | ca.MX) else np.cos(x)
-
-
-def _crank_terms(theta: object, omega: object, par: object, setup: Setup) -> tuple:
+def _crank_terms(theta: Any, omega: Any, par: Any, setup: Setup) -> tuple:
     """Mass (motor + crank + load through the linkage, kg m^2) and torque of the
     linkage and its viscous friction (N m) at crank angle/speed, no spring (Eq. 5)."""
     return drivetrain.reduced_terms(theta, omega, np.zeros(2), linkage_config(), setup,
                             theta_init=par[6])
 
 
-def _viscous_power(theta: object, omega: object, par: object, setup: Setup) -> object:
+def _viscous_power(theta: Any, omega: Any, par: Any, setup: Setup) -> Any:
     cfg = linkage_config()
     r = lk.transmission_ratio(drivetrain.linkage_angle(theta, cfg, par[6]), setup.linkage,
                               cfg.branch)
@@ -207,7 +185,7 @@ def plant_rhs(compliance: bool, setup: Setup | None = None) -> ca.Function:
     x, u, par = ca.SX.sym("x", nx), ca.SX.sym("u"), ca.SX.sym("p", N_PARAMS)
     th_m, w_m = x[0], x[1]
     motor = u + par[9] * ca.sin(par[10] * th_m)
-    j_spring = s.spring.prototype_rotor_inertia
+    j_spring = PrototypeSpring().inertia(par, s)
     if compliance:
         th_c, w_c = x[2], x[3]
     else:
@@ -230,7 +208,6 @@ def plant_rhs(compliance: bool, setup: Setup | None = None) -> ca.Function:
 def initial_state(compliance: bool) -> np.ndarray:
     """Rest at theta_motor = 0 rad (speeds 0 rad/s), undeflected coupling, zero work
     and loss (J): the plant's state vector, 4 entries rigid, 6 with compliance."""
-    check_bool("compliance", compliance)
     return np.zeros(6 if compliance else 4)
 
 
@@ -238,11 +215,9 @@ def kinetic_energy(states: np.ndarray, par: np.ndarray, setup: Setup | None = No
                    ) -> np.ndarray:
     """Kinetic energy in J of mechanical states (k, 2) rigid ``(theta, omega)`` or
     (k, 4) with compliance ``(theta_m, omega_m, theta_c, omega_c)``."""
-    states = check_finite("states", states)
-    par = check_vector("par", par, size=N_PARAMS)
     s = setup if setup is not None else default_setup()
     x = np.atleast_2d(states)
-    j_spring = s.spring.prototype_rotor_inertia
+    j_spring = PrototypeSpring().inertia(par, s)
     if x.shape[1] == 4:
         mass, _ = _crank_terms(x[:, 2], x[:, 3], par, s)
         return (0.5 * (s.motor.inertia + j_spring) * x[:, 1] ** 2
@@ -257,8 +232,6 @@ def stored_energy(states: np.ndarray, par: np.ndarray, setup: Setup | None = Non
                   ) -> np.ndarray:
     """Kinetic + spring + coupling energy in J of mechanical states (k, 2) or (k, 4)
     (the plant states without the work and loss columns)."""
-    states = check_finite("states", states)
-    par = check_vector("par", par, size=N_PARAMS)
     x = np.atleast_2d(states)
     e = kinetic_energy(x, par, setup) + spring_energy(x[:, 0], par)
     if x.shape[1] == 4:
@@ -271,12 +244,10 @@ def max_substep(mismatches: Mismatches, max_speed: float, setup: Setup | None = 
     """Largest RK4 substep (s) that resolves the plant: 0.3 / lambda with lambda the
     coupling's natural frequency (rad/s) with compliance, else eight times the
     largest crank speed (the 4th spring order, twice over)."""
-    check_instance("mismatches", mismatches, Mismatches)
-    check_number("max_speed (rad/s)", max_speed)
     s = setup if setup is not None else default_setup()
     lam = 8.0 * max_speed
     if mismatches.compliance:
-        j_m = s.motor.inertia + s.spring.prototype_rotor_inertia
+        j_m = s.motor.inertia + PrototypeSpring().inertia(None, s)
         j_c = s.linkage.crank_inertia
         lam = max(lam, float(np.sqrt(mismatches.stiffness * (1 / j_m + 1 / j_c))))
     return 0.3 / lam

@@ -28,40 +28,33 @@ from ..core.checks import check_instance, check_number, check_vector
 from ..core.params import Setup, default_setup
 from ..drivetrain import model as drivetrain
 from ..drivetrain import sim
-from ..springs import models as springs
+from ..springs import kinds as spring_kinds
+from ..springs.prototype import PROTOTYPE_AMPLITUDES, PROTOTYPE_NPP, prototype_harmonics
 from .model_link import EXPERIMENT_THETA_INIT, EXPERIMENT_TORQUE_LIMIT, linkage_config
 
-__all__ = ["PresetManoeuvre", "PresetResult", "breakeven_time", "preset_energy",
-           "phase_step", "simulate_preset", "stable_shaft_angle"]
-
-ORDERS = tuple(j * springs.PROTOTYPE_NPP for j in (1, 2))
+ORDERS = tuple(j * PROTOTYPE_NPP for j in (1, 2))
 
 
 def preset_energy() -> float:
     """Minimum pre-set energy of the prototype in J, both units aligned (Sec. 5.3):
     the spring's largest potential difference over a revolution (Eq. 13)."""
-    return springs.preset_energy(springs.prototype_harmonics(0.0, 0.0))
+    return spring_kinds.preset_energy(*prototype_harmonics(0.0, 0.0))
 
 
 def breakeven_time(preset: float, saving_per_cycle: float, cycle_time: float) -> float:
     """Operating time in s after which a per-cycle saving (J) over cycles of
     ``cycle_time`` s has paid back the pre-set energy (J)."""
-    check_number("preset (J)", preset, allow_zero=True)
-    check_number("saving_per_cycle (J)", saving_per_cycle)
-    check_number("cycle_time (s)", cycle_time)
-    if not saving_per_cycle > 0:
-        raise ValueError(f"saving_per_cycle must be positive (J), got {saving_per_cycle!r}")
-    if not cycle_time > 0:
-        raise ValueError(f"cycle_time must be positive (s), got {cycle_time!r}")
+    for name, value, allow_zero in (("preset (J)", preset, True),
+                                    ("saving_per_cycle (J)", saving_per_cycle, False),
+                                    ("cycle_time (s)", cycle_time, False)):
+        check_number(name, value, allow_zero=allow_zero)
     return preset / saving_per_cycle * cycle_time
 
 
 def phase_step(start: float, target: float) -> float:
     """Smallest shaft turn (rad) that moves a unit's phase from ``start`` to
     ``target`` modulo the unit's period pi (Npp = 2)."""
-    check_number("start (rad)", start, positive=False)
-    check_number("target (rad)", target, positive=False)
-    period = 2 * np.pi / springs.PROTOTYPE_NPP
+    period = 2 * np.pi / PROTOTYPE_NPP
     return float((target - start + period / 2) % period - period / 2)
 
 
@@ -79,17 +72,13 @@ class PresetManoeuvre:
     rate: float = 4000.0
 
     def __post_init__(self) -> None:
-        check_number("duration (s)", self.duration, at_most=60.0)
-        check_number("stator_inertia (kg m^2)", self.stator_inertia)
-        check_number("bandwidth (Hz)", self.bandwidth)
-        check_number("rate (Hz)", self.rate, at_most=1e6)
-        check_number("stator_damping (N m s/rad)", self.stator_damping, allow_zero=True)
-        for name in ("duration", "stator_inertia", "bandwidth", "rate"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise ValueError(f"{name} must be positive, got {v!r}")
-        if not (np.isfinite(self.stator_damping) and self.stator_damping >= 0):
-            raise ValueError(f"stator_damping must be >= 0, got {self.stator_damping!r}")
+        for name, value, allow_zero, at_most in (
+                ("duration (s)", self.duration, False, 60.0),
+                ("stator_inertia (kg m^2)", self.stator_inertia, False, None),
+                ("stator_damping (N m s/rad)", self.stator_damping, True, None),
+                ("bandwidth (Hz)", self.bandwidth, False, None),
+                ("rate (Hz)", self.rate, False, 1e6)):
+            check_number(name, value, allow_zero=allow_zero, at_most=at_most)
 
 
 @dataclass
@@ -120,7 +109,7 @@ def _rhs(settings: PresetManoeuvre, start: tuple[float, float], setup: Setup) ->
     units = []
     for i in range(2):
         units.append(sum(a * ca.sin(n * (th + start[i] - x[2 + 2 * i]))
-                         for a, n in zip(springs.PROTOTYPE_AMPLITUDES, ORDERS, strict=True)))
+                         for a, n in zip(PROTOTYPE_AMPLITUDES, ORDERS, strict=True)))
     dw = (u + units[0] + units[1] + q) / mass
     dst = [p[i] * (-units[i] - settings.stator_damping * x[3 + 2 * i]) / settings.stator_inertia
            for i in range(2)]
@@ -138,9 +127,7 @@ def stable_shaft_angle(phase: float, near: float) -> float:
     """Shaft angle nearest ``near`` (rad) at which a unit of phase ``phase`` sits in
     a stable equilibrium (``Npp (theta + phi) = pi`` mod 2 pi; its 4th order vanishes
     there too and the stiffness stays positive, Eq. 13)."""
-    check_number("phase (rad)", phase, positive=False)
-    check_number("near (rad)", near, positive=False)
-    n = springs.PROTOTYPE_NPP
+    n = PROTOTYPE_NPP
     base = np.pi / n - phase
     return float(near + phase_step(near, base))
 
@@ -153,10 +140,11 @@ def simulate_preset(start: tuple[float, float], target: tuple[float, float],
     equilibrium, release its brake, turn by the phase step (the stator follows),
     dwell a fifth of the move for the stator to settle, brake; finally return the
     shaft to 0. Five moves share ``settings.duration`` equally."""
-    start = tuple(check_vector("start (rad)", start, size=2))
-    target = tuple(check_vector("target (rad)", target, size=2))
-    if settings is not None:
-        check_instance("settings", settings, PresetManoeuvre)
+    start, target = (tuple(check_vector(name, value, size=2))
+                     for name, value in (("start (rad)", start), ("target (rad)", target)))
+    for name, value, kind in (("settings", settings, PresetManoeuvre), ("setup", setup, Setup)):
+        if value is not None:
+            check_instance(name, value, kind)
     st = settings if settings is not None else PresetManoeuvre()
     s = setup if setup is not None else default_setup()
     rhs = _rhs(st, (float(start[0]), float(start[1])), s)
@@ -167,7 +155,8 @@ def simulate_preset(start: tuple[float, float], target: tuple[float, float],
     kp, kd, ki = j_nom * wn**2, 2 * 0.9 * j_nom * wn, j_nom * wn**3 / 4
     lim = EXPERIMENT_TORQUE_LIMIT
     x = np.zeros(6)
-    xs, us = [x], []
+    xs: list[np.ndarray] = [x]
+    us: list[float] = []
 
     def move(x: np.ndarray, goal: float, free: tuple[float, float], dwell: float) -> np.ndarray:
         t = np.arange(steps) * ts

@@ -32,9 +32,6 @@ from .encoder import Encoder
 from .model_link import EXPERIMENT_TORQUE_LIMIT
 from .plant import Mismatches
 
-__all__ = ["DEFAULT_BANDWIDTH", "MAX_SPEED", "MAX_TORQUE", "NOMINAL_INERTIA", "RigRun",
-           "RigSettings", "check_speeds", "run_rig"]
-
 #: Speed-loop crossover (Hz) and the inertia it is designed for (kg m^2): motor +
 #: crank + spring rotor + the load at a mid transmission ratio (r^2 ~ 0.15).
 DEFAULT_BANDWIDTH = 15.0
@@ -49,23 +46,12 @@ MAX_SPEED = 1e4
 MAX_TORQUE = 1e4
 
 
-def check_speeds(name: str, value: object, limit: float = MAX_SPEED) -> np.ndarray:
-    """``value`` as a finite vector within +-``limit`` (default: speeds in rad/s within
-    +-:data:`MAX_SPEED`; pass :data:`MAX_TORQUE` for torques in N m)."""
-    check_number("limit", limit)
-    w = check_vector(name, value)
-    if np.max(np.abs(w)) > limit:
-        raise ValueError(f"{name} must stay within +-limit = {limit:g}, got a largest "
-                         f"|value| of {np.max(np.abs(w)):.3g}")
-    return w
-
-
 @dataclass(frozen=True)
 class RigSettings:
     """Controller and sampling of the rig: ``rate`` (Hz, Sec. 2.3: 4000), RK4
     ``substeps`` per sample, encoder ``cpr`` (8192), speed-filter ``cutoff`` (Hz),
     the PI ``gains``, the drive's ``torque_limit`` (N m, 28.7) and the plant
-    ``mismatches``."""
+    ``mismatches``; checked when built (the cutoff below the Nyquist frequency)."""
 
     rate: float = 4000.0
     substeps: int = 8
@@ -77,17 +63,20 @@ class RigSettings:
     mismatches: Mismatches = field(default_factory=Mismatches)
 
     def __post_init__(self) -> None:
-        check_number("rate (Hz)", self.rate)
-        check_integer("substeps", self.substeps, low=1, high=1024)
-        check_integer("cpr (counts per revolution)", self.cpr, low=1, high=2**31)
-        check_number("cutoff (Hz)", self.cutoff)
-        check_instance("gains", self.gains, PIGains)
-        check_number("torque_limit (N m)", self.torque_limit)
-        check_instance("mismatches", self.mismatches, Mismatches)
-        if not (np.isfinite(self.rate) and self.rate > 0):
-            raise ValueError(f"rate must be positive (Hz), got {self.rate!r}")
-        if not (np.isfinite(self.torque_limit) and self.torque_limit > 0):
-            raise ValueError(f"torque_limit must be positive (N m), got {self.torque_limit!r}")
+        for name, value in (("rate (Hz)", self.rate), ("cutoff (Hz)", self.cutoff),
+                            ("torque_limit (N m)", self.torque_limit)):
+            check_number(name, value)
+        for name, count, high in (("substeps", self.substeps, 1024),
+                                  ("cpr (counts per revolution)", self.cpr, 2**31)):
+            check_integer(name, count, low=1, high=high)
+        parts: tuple[tuple[str, object, type], ...] = (
+            ("gains", self.gains, PIGains), ("mismatches", self.mismatches, Mismatches))
+        for name, part, kind in parts:
+            check_instance(name, part, kind)
+        if not self.cutoff < 0.5 * self.rate:
+            raise ValueError(f"cutoff must be in (0, Nyquist = 0.5 rate = "
+                             f"{0.5 / self.sample_time} Hz), got {self.cutoff!r} (rate = "
+                             f"{self.rate!r} Hz)")
 
     @property
     def sample_time(self) -> float:
@@ -127,14 +116,13 @@ def run_rig(reference: np.ndarray, feedforward: np.ndarray, design: tuple[float,
     """Run the rig once: speed ``reference`` (rad/s) and ``feedforward`` torque (N m)
     at the controller rate, spring unit angles ``design`` (rad); ``feedback=False``
     applies the feed-forward alone (open loop, still saturated)."""
-    reference = check_speeds("reference (rad/s)", reference)
-    feedforward = check_speeds("feedforward (N m)", feedforward, MAX_TORQUE)
-    if feedforward.size != reference.size:
-        raise ValueError(f"feedforward must have the {reference.size} samples of reference, "
-                         f"got {feedforward.size}")
+    reference = check_vector("reference (rad/s)", reference, bound=MAX_SPEED)
+    feedforward = check_vector("feedforward (N m)", feedforward, size=reference.size,
+                               bound=MAX_TORQUE)
     design = tuple(check_vector("design (rad)", design, size=2))
-    if settings is not None:
-        check_instance("settings", settings, RigSettings)
+    for name, value, kind in (("settings", settings, RigSettings), ("setup", setup, Setup)):
+        if value is not None:
+            check_instance(name, value, kind)
     check_bool("feedback", feedback)
     st = settings if settings is not None else RigSettings()
     s = setup if setup is not None else default_setup()
@@ -158,8 +146,8 @@ def run_rig(reference: np.ndarray, feedforward: np.ndarray, design: tuple[float,
     def drive(k: int, y: np.ndarray) -> float:
         return ctrl(k, y) + noise[k]
 
-    def measure(x: np.ndarray) -> list[float]:
-        return [enc.count(x[0])]
+    def measure(x: np.ndarray) -> np.ndarray:
+        return np.array([enc.count(x[0])])
 
     par = plant.plant_parameters(design, m)
     rhs = plant.plant_rhs(m.compliance, s)

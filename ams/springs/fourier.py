@@ -20,12 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.checks import MAX_ORDER, ArgumentTypeError, check_finite, check_integer, check_number
-from .models import FourierSpring, check_order, magnet_energy, rotor_inertia
-
-__all__ = ["TWO_PI", "FourierDecomposition", "MeanTorqueWarning", "basis", "decompose",
-           "max_resolvable_order", "ranked_orders", "reconstruct", "truncation_error",
-           "unit_energies", "units"]
+from ..core.checks import MAX_ORDER, check_finite, check_integer, check_number
+from .inertia import DEFAULT_ENERGY_READING, magnet_energy, rotor_inertia
+from .series import FourierSeriesSpring
+from .sine import check_order
 
 TWO_PI = 2 * np.pi
 #: Largest design matrix :func:`basis` builds (entries).
@@ -100,7 +98,10 @@ def _weights(theta: np.ndarray, period: float) -> tuple[np.ndarray, float]:
 def max_resolvable_order(theta, period: float = TWO_PI) -> int:
     """Highest order the samples resolve: the largest K with ``max gap < period / (2K)``
     (angles and period in rad; for N uniform samples, ``floor((N-1)/2)``)."""
-    th, _ = _prepare(theta, np.zeros(np.size(theta)), period)
+    return _max_order(_prepare(theta, np.zeros(np.size(theta)), period)[0], period)
+
+
+def _max_order(th: np.ndarray, period: float) -> int:
     _, gap = _weights(th, period)
     k = int(np.floor(period / (2 * gap)))
     if period / (2 * gap) - k < 1e-9:
@@ -147,7 +148,7 @@ def decompose(
     """
     th, values = _prepare(theta, torque, period)
     check_number("warn_mean", warn_mean, allow_zero=True)
-    k_max = max_resolvable_order(th, period)
+    k_max = _max_order(th, period)
     if max_order is None:
         max_order = k_max
         if max_order < 1:
@@ -199,39 +200,33 @@ def decompose(
     )
 
 
-def _check_decomposition(decomposition: FourierDecomposition) -> None:
-    if not isinstance(decomposition, FourierDecomposition):
-        raise ArgumentTypeError(
-            f"decomposition must be a FourierDecomposition, got {decomposition!r}")
-
-
-def _check_units(n_units: int | None, available: int) -> int:
-    return available if n_units is None else check_integer("n_units", n_units, 0, available)
-
-
 def ranked_orders(decomposition: FourierDecomposition) -> np.ndarray:
     """Indices of the units, largest amplitude (N m) first (ties: lower order first)."""
-    _check_decomposition(decomposition)
-    return np.lexsort((decomposition.orders, -decomposition.amplitudes))
+    return _ranked(decomposition)
 
 
-def units(decomposition: FourierDecomposition, n_units: int | None = None) -> FourierSpring:
-    """The ``n_units`` largest units as a ``FourierSpring`` (all if None).
+def _ranked(decomposition: FourierDecomposition, n_units: int | None = None) -> np.ndarray:
+    idx = np.lexsort((decomposition.orders, -decomposition.amplitudes))
+    return idx if n_units is None else idx[:check_integer("n_units", n_units, 0, idx.size)]
+
+
+def units(decomposition: FourierDecomposition, n_units: int | None = None
+          ) -> tuple[FourierSeriesSpring, np.ndarray]:
+    """The ``n_units`` largest units (all if None), by order, as a polar Fourier series:
+    the spring kind and its design ``(A_1, phi_1, A_2, phi_2, ...)`` (N m, rad).
 
     Keeping the largest amplitudes minimises the L2 truncation error (Parseval).
-    Only defined for a period of 2 pi (one revolution of the shaft).
+    Only defined for a period of 2 pi (one revolution of the shaft); at least one unit.
     """
-    _check_decomposition(decomposition)
     if not np.isclose(decomposition.period, TWO_PI):
         raise ValueError("units() needs a decomposition over one revolution (period 2 pi)")
-    idx = ranked_orders(decomposition)
-    idx = idx[:_check_units(n_units, idx.size)]
-    idx = np.sort(idx)
-    return FourierSpring(
-        orders=tuple(int(n) for n in decomposition.orders[idx]),
-        amplitudes=tuple(float(a) for a in decomposition.amplitudes[idx]),
-        phases=tuple(float(p) for p in decomposition.phases[idx]),
-    )
+    idx = np.sort(_ranked(decomposition, n_units))
+    if idx.size == 0:
+        raise ValueError("n_units must be at least 1 for a spring, got 0")
+    design = np.ravel(np.column_stack([decomposition.amplitudes[idx],
+                                       decomposition.phases[idx]]))
+    orders = tuple(int(n) for n in decomposition.orders[idx])
+    return FourierSeriesSpring(orders, polar=True), design
 
 
 def reconstruct(
@@ -241,8 +236,12 @@ def reconstruct(
     """Torque in N m at theta (rad) of the ``n_units`` largest units (all if None),
     plus the mean if ``include_mean``."""
     theta = check_finite("theta (rad)", theta)
-    idx = ranked_orders(decomposition)
-    idx = idx[:_check_units(n_units, idx.size)]
+    return _reconstruct(theta, decomposition, n_units, include_mean)
+
+
+def _reconstruct(theta: np.ndarray, decomposition: FourierDecomposition, n_units: int | None,
+                 include_mean: bool = True) -> np.ndarray:
+    idx = _ranked(decomposition, n_units)
     scale = TWO_PI / decomposition.period
     n = decomposition.orders[idx]
     arg = scale * n[None, :] * (theta.reshape(-1, 1) + decomposition.phases[idx][None, :])
@@ -254,13 +253,12 @@ def reconstruct(
 def truncation_error(decomposition: FourierDecomposition, theta, torque) -> np.ndarray:
     """RMS error in N m of the mean plus the k largest units against the target,
     for k = 0..K (quadrature-weighted over the samples); entry k is k units."""
-    _check_decomposition(decomposition)
     th, values = _prepare(theta, torque, decomposition.period)
     weights, _ = _weights(th, decomposition.period)
     k_all = decomposition.orders.size
     errors = np.empty(k_all + 1)
     for k in range(k_all + 1):
-        misfit = values - reconstruct(th, decomposition, n_units=k)
+        misfit = values - _reconstruct(th, decomposition, k)
         errors[k] = np.sqrt(np.sum(weights * misfit**2))
     return errors
 
@@ -270,14 +268,13 @@ def unit_energies(
 ) -> dict[str, np.ndarray]:
     """Magnet energy (J, Eq. 6's ``E_magnet``) and rotor inertia (kg m^2, Eq. 6) that
     each unit would need, by order."""
-    _check_decomposition(decomposition)
-    kwargs = {} if reading is None else {"reading": reading}
+    reading = DEFAULT_ENERGY_READING if reading is None else reading
     energy = np.array([
-        magnet_energy(a, int(n), **kwargs)
+        magnet_energy(a, int(n), reading)
         for n, a in zip(decomposition.orders, decomposition.amplitudes, strict=True)
     ])
     inertia = np.array([
-        rotor_inertia(a, int(n), **kwargs)
+        rotor_inertia(a, int(n), reading)
         for n, a in zip(decomposition.orders, decomposition.amplitudes, strict=True)
     ])
     return {"orders": decomposition.orders.copy(), "energy": energy, "inertia": inertia}

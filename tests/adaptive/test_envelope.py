@@ -56,10 +56,11 @@ def test_climb_ladder_against_cold_multistarts() -> None:
         assert ladder.cost[k] <= cold.cost[k] * 1.005
     for lad in (ladder, cold):
         assert np.all(np.diff(lad.cost) <= 1e-3 * lad.cost[:-1])
+    # the face checks before any solve (and before touching the cache folder)
     with pytest.raises(ValueError, match="amplitudes"):
-        envelope.climb(config, [8.0, 4.0])
+        envelope.size_amplitude([config], [8.0, 4.0])
     with pytest.raises(ValueError, match="method"):
-        envelope.climb(config, amps, method="cold")
+        envelope.size_amplitude([config], amps, method="cold")
 
 
 def test_sizing_second_run_solves_nothing(tmp_path) -> None:

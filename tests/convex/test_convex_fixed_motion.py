@@ -22,6 +22,7 @@ def table3() -> tuple[ocp.OcpResult, ocp.OcpResult]:
     return fixed_spring.table3()
 
 
+@pytest.mark.results  # table3: the committed Table 3 solutions
 def test_torque_map_reproduces_the_nlp_torque(table3) -> None:
     """u0 + G c(design) along the NLP's motion is the NLP's own torque: the affine
     map is the trapezoid step of Eq. 7b solved for u, with the same mass and Q."""
@@ -36,6 +37,7 @@ def test_torque_map_reproduces_the_nlp_torque(table3) -> None:
                                SineSpring().torque(th, spring.design), atol=1e-12)
 
 
+@pytest.mark.results  # table3: the committed Table 3 solutions
 @pytest.mark.parametrize("solver", ["CLARABEL", "SCS"])
 def test_level1_on_the_nlp_motion_reproduces_the_nlp_spring(table3, solver: str) -> None:
     """Same problem, two methods: the convex optimum on IPOPT's own motion (inertia
@@ -51,6 +53,7 @@ def test_level1_on_the_nlp_motion_reproduces_the_nlp_spring(table3, solver: str)
     assert r.status == "optimal" and r.solver == solver
 
 
+@pytest.mark.results  # table3: the committed Table 3 solutions
 def test_two_solvers_agree_on_every_objective(table3) -> None:
     none, _ = table3
     motion = fm.motion_of(none)
@@ -62,6 +65,7 @@ def test_two_solvers_agree_on_every_objective(table3) -> None:
         np.testing.assert_allclose(a.coefficients, b.coefficients, atol=2e-2)
 
 
+@pytest.mark.results  # table3: the committed Table 3 solutions
 def test_disk_is_tight_for_two_pure_sines(table3) -> None:
     """Two units of amplitude A reach exactly the disk of radius 2A: the recovered
     phases reproduce the relaxed coefficients and cost, also with the bound active."""
@@ -101,6 +105,7 @@ def test_prototype_hull_is_the_convex_hull() -> None:
         assert prob.value <= np.max(pts @ d) + 5e-3 * np.linalg.norm(d)
 
 
+@pytest.mark.results  # table3: the committed Table 3 solutions
 def test_prototype_relaxation_and_recovery(table3) -> None:
     none, _ = table3
     sset = fsets.spring_set(PrototypeSpring())
@@ -111,6 +116,7 @@ def test_prototype_relaxation_and_recovery(table3) -> None:
         fsets.coefficient_basis(none.theta, (2, 4)) @ r.design_coefficients, atol=1e-9)
 
 
+@pytest.mark.results  # table3: the committed Table 3 solutions
 def test_free_shape_budget_trade_off(table3) -> None:
     """More magnet energy never costs more; several orders never do worse than the
     order-2 unit alone under the same budget."""
@@ -141,6 +147,7 @@ def test_parameters_are_reused() -> None:
     assert np.hypot(*r2.coefficients) <= 0.5 + 1e-7 and r2.cost >= r1.cost
 
 
+@pytest.mark.results  # table3: the committed Table 3 solutions
 def test_infeasible_limits_raise_with_cvxpy_status(table3) -> None:
     none, spring = table3
     with pytest.raises(fm.ConvexSolveError) as info:
@@ -158,9 +165,9 @@ def test_bad_inputs_raise() -> None:
     with pytest.raises(ValueError, match="budget"):
         fm.size_spring(motion, fsets.SpringSet("orders", (2,), (None,), budget=True))
     with pytest.raises(ValueError, match="inertia"):
-        fm.torque_map(motion, (2,), float("nan"))
+        fm.size_spring(motion, SINE, float("nan"))
     with pytest.raises(ValueError, match="objective"):
-        fm.sizing_problem(motion, SINE, 0.0, "power")
+        fm.size_spring(motion, SINE, 0.0, "power")
     with pytest.raises(ValueError, match="omega .* 5 entries"):
         fm.Motion(theta=np.zeros(5), omega=np.zeros(4), sample_time=1e-3)
     with pytest.raises(ValueError, match="kind"):

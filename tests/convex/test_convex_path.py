@@ -12,6 +12,7 @@ import pytest
 from ams.convex import feasible_sets as fsets
 from ams.convex import path
 from ams.convex import periodic as po
+from ams.convex.periodic_nlp import path_terms
 from ams.core.params import default_setup
 from ams.springs.kinds import AdaptiveSpring, NoSpring, PrototypeSpring
 
@@ -108,11 +109,13 @@ def test_bad_inputs_raise() -> None:
         po.PeriodicConfig()
     with pytest.raises(ValueError, match="points"):
         po.PeriodicConfig(points=3, spring=NoSpring())
+    cfg = po.PeriodicConfig(points=50, spring=NoSpring())
     with pytest.raises(ValueError, match="surrogate"):
-        path.path_problem(po.PeriodicConfig(points=50, spring=NoSpring()),
-                          fsets.spring_set(NoSpring()), "loose")
+        path.solve_bound(cfg, fsets.spring_set(NoSpring()), "loose")
     with pytest.raises(TypeError, match="config"):
-        path.path_problem(10, fsets.spring_set(NoSpring()))
+        path.solve_bound(10, fsets.spring_set(NoSpring()))
+    with pytest.raises(ValueError, match="beta_lo"):
+        path.solve_bound(cfg, fsets.spring_set(NoSpring()), beta_lo=np.ones(3))
 
 
 def test_path_terms_are_the_reduced_model() -> None:
@@ -126,10 +129,10 @@ def test_path_terms_are_the_reduced_model() -> None:
         conf = dt.DrivetrainConfig(theta_init=theta_init, direction=direction,
                                    spring=NoSpring())
         mass_ref, q_ref = dt.reduced_terms(th, w, np.zeros(2), conf, SETUP)
-        mass, dmass, damp = po.path_terms(th, theta_init, 0.0, 1, direction, SETUP)
+        mass, dmass, damp = path_terms(th, theta_init, 0.0, 1, direction, SETUP)
         np.testing.assert_allclose(mass, mass_ref, rtol=1e-12)
         np.testing.assert_allclose(-damp * w - 0.5 * dmass * w * w, q_ref, rtol=1e-10, atol=1e-12)
         h = 1e-6
-        fd = (po.path_terms(th + h, theta_init, 0.0, 1, direction, SETUP)[0]
-              - po.path_terms(th - h, theta_init, 0.0, 1, direction, SETUP)[0]) / (2 * h)
+        fd = (path_terms(th + h, theta_init, 0.0, 1, direction, SETUP)[0]
+              - path_terms(th - h, theta_init, 0.0, 1, direction, SETUP)[0]) / (2 * h)
         np.testing.assert_allclose(dmass, fd, rtol=1e-5, atol=1e-9)

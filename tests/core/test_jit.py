@@ -12,10 +12,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from ams import ocp
 from ams.core import jit, stagewise
 from ams.core.params import default_setup
-from ams.ocp import OcpConfig, SpeedBounds
+from ams.ocp import OcpConfig, SpeedBounds, guess, transcription
 from ams.ocp import solver as ocp_solver
 
 SETUP = default_setup()
@@ -24,11 +23,11 @@ SMALL = OcpConfig(rpm=600.0, revolutions=2.0, starts=2)
 
 def _pieces(n: int, basis: str = "time") -> tuple:
     cfg = dataclasses.replace(SMALL, intervals=n, bounds=SpeedBounds(basis=basis))
-    layout = ocp.Layout(n)
+    layout = transcription.Layout(n)
     dconf = dataclasses.replace(cfg.drivetrain(), theta_init=0.0)
-    stage = ocp.stage_function(dconf, SETUP, cfg.sample_time, basis)
+    stage = transcription.stage_function(dconf, SETUP, cfg.sample_time, basis)
     return (cfg, layout, (stage, layout.stage_index(), layout.n_w, np.zeros((1, n)),
-                          stage.size1_in(2)), ocp.objective(layout, cfg.sample_time))
+                          stage.size1_in(2)), transcription.objective(layout, cfg.sample_time))
 
 
 def _values(nlp: stagewise.StagewiseNlp, w: np.ndarray, p: np.ndarray, lam_g: np.ndarray
@@ -54,7 +53,7 @@ def test_horizon_library_equals_mapped_functions(basis: str, tmp_path, monkeypat
     w[:2] = (9.0, -4.0)
     w[layout.theta()] = np.linspace(0.0, 2 * np.pi * cfg.revolutions, cfg.n + 1) + 0.01
     w[layout.omega()] = rng.uniform(0.0, 1.2 * cfg.mean_speed, cfg.n + 1)
-    p = np.array(ocp.nlp_parameters(dataclasses.replace(cfg, alpha=1e-3)))
+    p = np.array(transcription.nlp_parameters(dataclasses.replace(cfg, alpha=1e-3)))
     lam_g = rng.normal(size=mapped.n_g)
     for a, b in zip(_values(whole, w, p, lam_g), _values(mapped, w, p, lam_g), strict=True):
         assert a.shape == b.shape
@@ -90,9 +89,9 @@ def test_solver_switches_to_the_horizon_library(tmp_path, monkeypatch) -> None:
     monkeypatch.setenv("AMS_JIT_DIR", str(tmp_path))
     monkeypatch.setattr(ocp_solver, "UPGRADE_AFTER", 0.0)
     cfg = dataclasses.replace(SMALL, intervals=503)  # a horizon no other test builds
-    solver = ocp.solver_for(cfg)
+    solver = ocp_solver.solver_for(cfg)
     assert solver.compiled == "stage" and solver.library.startswith(str(tmp_path))
-    w0 = ocp.inverse_dynamics_guess(cfg, ocp.start_designs(cfg)[0])
+    w0 = guess.inverse_dynamics_guess(cfg, guess.start_designs(cfg)[0])
     _, before = solver.solve(cfg, w0)
     deadline = time.time() + 120
     while solver.compiled != "horizon" and time.time() < deadline:

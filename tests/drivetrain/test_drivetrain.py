@@ -11,8 +11,11 @@ from scipy.integrate import solve_ivp
 from ams.core.params import default_setup
 from ams.drivetrain import model as drivetrain
 from ams.drivetrain.model import DrivetrainConfig
-from ams.springs import models as springs
+from ams.springs.adaptive import adaptive_spring_torque
+from ams.springs.inertia import rotor_inertia
 from ams.springs.kinds import AdaptiveSpring, FourierSeriesSpring, PrototypeSpring, SineSpring
+from ams.springs.prototype import prototype_torque
+from ams.springs.sine import sine_unit_torque
 
 SETUP = default_setup()
 SINE = DrivetrainConfig(theta_init=3.3, spring=SineSpring(order=2))
@@ -96,22 +99,22 @@ def test_spring_models_agree_with_springs_module() -> None:
     th = np.linspace(0, 2 * np.pi, 50)
     np.testing.assert_allclose(  # the polar form is Eq. 1 as written
         SineSpring(2, polar=True).torque(th, [12.0, 0.3]),
-        springs.sine_unit_torque(th, 12.0, 2, 0.3))
+        sine_unit_torque(th, 12.0, 2, 0.3))
     np.testing.assert_allclose(
         SineSpring(2).torque(th, SineSpring(2).design(12.0, 0.3)),
-        springs.sine_unit_torque(th, 12.0, 2, 0.3))
+        sine_unit_torque(th, 12.0, 2, 0.3))
     np.testing.assert_allclose(
         AdaptiveSpring(2, 10.0).torque(th, [0.2, 0.9]),
-        springs.adaptive_spring_torque(th, 10.0, 2, 0.2, 0.9))
+        adaptive_spring_torque(th, 10.0, 2, 0.2, 0.9))
     np.testing.assert_allclose(
         PrototypeSpring().torque(th, [0.1, 0.5]),
-        springs.prototype_torque(th, 0.1, 0.5))
+        prototype_torque(th, 0.1, 0.5))
 
 
 def test_eq6_inertia_power_law_matches_springs_module() -> None:
     spec = SineSpring(2)
     for amp in (1.0, 8.6, 18.7, 30.0):
-        ref = springs.rotor_inertia(amp, 2)
+        ref = rotor_inertia(amp, 2)
         assert abs(spec.inertia([amp, 0.0], SETUP) - ref) < 1e-6 * ref
     assert abs(spec.inertia([0.0, 0.0], SETUP)) < 1e-25
     # the smoothed law has a finite second derivative at A = 0

@@ -80,12 +80,10 @@ def test_rocker_oscillates_and_never_locks() -> None:
     ],
 )
 def test_bad_linkages_raise_naming_lengths(changes: dict, message: str) -> None:
-    bad = dataclasses.replace(LINK, **changes)
+    """A Linkage is a crank-rocker: other lengths are refused when it is built."""
     with pytest.raises(ValueError, match=message) as info:
-        lk.check_crank_rocker(bad)
+        dataclasses.replace(LINK, **changes)
     assert "crank" in str(info.value) and "ground" in str(info.value)
-    with pytest.raises(ValueError, match=message):
-        lk.kinematics(0.3, bad)
 
 
 @pytest.mark.parametrize("value", [-0.09, 0.0, np.nan, np.inf])
@@ -98,6 +96,9 @@ def test_link_lengths_must_be_positive_and_finite(value: float) -> None:
 
 
 def test_table1_linkage_is_a_crank_rocker() -> None:
-    lk.check_crank_rocker(LINK)
-    with pytest.raises(ValueError, match="branch"):
-        lk.rocker_angle(0.0, LINK, 0)
+    assert dataclasses.replace(LINK) == LINK  # Table 1 passes the crank-rocker check
+    for branch in (0, 2, True):
+        with pytest.raises(ValueError, match="branch"):
+            lk.kinematics(0.0, LINK, branch)
+    with pytest.raises(ValueError, match="linkage"):
+        lk.kinematics(0.0, "Table 1")

@@ -124,8 +124,6 @@ def test_exact_solution_refuses_what_it_cannot_solve():
         exact_solution(reference_spring(load_bh_curve()))
     with pytest.raises(ValueError, match="mixes magnets"):
         exact_solution(reference_spring(None, magnet=MagnetMaterial("m", 1.3, 1.05)))
-    with pytest.raises(ValueError, match="not inside the air gap"):
-        exact_torque(exact_solution(reference_spring(None, magnet=AIRLIKE)), ANGLES, 0.02)
 
 
 def test_off_grid_magnet_edges_converge_at_second_order():

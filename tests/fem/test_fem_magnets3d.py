@@ -36,7 +36,3 @@ def test_a_long_3d_spring_tends_to_the_2d_torque_and_a_short_one_differs():
 
 def test_fit_factor_and_bad_input():
     assert m3d.fit_factor(np.array([2.0, 4.0]), np.array([1.0, 2.0])) == pytest.approx(2.0)
-    with pytest.raises(ValueError, match="axial length"):
-        m3d.segments(Magnet(0.0, 0.8, 0.024, 0.030), -1.0)
-    with pytest.raises(ValueError, match="n_sub"):
-        m3d.segments(Magnet(0.0, 0.8, 0.024, 0.030), 0.01, n_sub=0)

@@ -12,7 +12,18 @@ from ams import ocp
 from ams.core import metrics
 from ams.core.params import default_setup
 from ams.drivetrain import model as drivetrain
-from ams.ocp import OcpConfig, OcpSolveError, SpeedBounds, resimulate
+from ams.ocp import (
+    OcpConfig,
+    OcpSolveError,
+    Resimulation,
+    SpeedBounds,
+    diagnose,
+    guess,
+    resimulate,
+    transcription,
+)
+from ams.ocp import bounds as ocp_bounds
+from ams.ocp import solver as ocp_solver
 from ams.results import fixed_spring
 from ams.springs import fourier
 from ams.springs.kinds import AdaptiveSpring, NoSpring, PrototypeSpring
@@ -43,7 +54,7 @@ def _check_constraints(r: ocp.OcpResult, tol: float = 1e-6) -> None:
     assert np.max(np.abs(defect)) < 1e-7
 
 
-def _check_resimulation(r: ocp.OcpResult, sim: resimulate.Resimulation) -> None:
+def _check_resimulation(r: ocp.OcpResult, sim: Resimulation) -> None:
     mean_speed = ocp.config_from_dict(r.config).mean_speed
     assert sim.torque_defect < 0.005  # < 0.5 % of the RMS torque
     assert sim.max_bound_violation < 0.005 * mean_speed
@@ -55,7 +66,7 @@ def test_small_ocp_constraints_and_resimulation(small_pair) -> None:
     for r in small_pair:
         assert r.status == "Solve_Succeeded"
         _check_constraints(r)
-        _check_resimulation(r, resimulate.resimulate(r))
+        _check_resimulation(r, resimulate(r))
 
 
 def test_codesign_never_worse_than_no_spring(small_pair) -> None:
@@ -102,22 +113,22 @@ def test_fixed_design_through_bounds_and_warm_start(small_pair) -> None:
 
 
 def test_solver_is_built_once_per_structure() -> None:
-    a = ocp.solver_for(SMALL)
-    b = ocp.solver_for(dataclasses.replace(SMALL, spring=NoSpring(), theta_init=1.0,
+    a = ocp_solver.solver_for(SMALL)
+    b = ocp_solver.solver_for(dataclasses.replace(SMALL, spring=NoSpring(), theta_init=1.0,
                                            alpha=0.0, design=None))
     assert a is b
     # speed bounds in crank angle are extra constraint rows: another structure, one
     # solver for both lower-bound readings
-    zero = ocp.solver_for(dataclasses.replace(SMALL, bounds=SpeedBounds(basis="angle")))
-    tube = ocp.solver_for(dataclasses.replace(SMALL, bounds=SpeedBounds("period", "tube",
+    zero = ocp_solver.solver_for(dataclasses.replace(SMALL, bounds=SpeedBounds(basis="angle")))
+    tube = ocp_solver.solver_for(dataclasses.replace(SMALL, bounds=SpeedBounds("period", "tube",
                                                                        basis="angle")))
     assert zero is tube and zero is not a
     with pytest.raises(ValueError, match="does not match"):
         a.solve(dataclasses.replace(SMALL, bounds=SpeedBounds(basis="angle")),
-                ocp.inverse_dynamics_guess(SMALL, np.zeros(2)))
+                guess.inverse_dynamics_guess(SMALL, np.zeros(2)))
     other = dataclasses.replace(SMALL, spring=PrototypeSpring())
     with pytest.raises(ValueError, match="does not match"):
-        a.solve(other, ocp.inverse_dynamics_guess(other, np.zeros(2)))
+        a.solve(other, guess.inverse_dynamics_guess(other, np.zeros(2)))
 
 
 @pytest.mark.parametrize("spec", [AdaptiveSpring(2, unit_amplitude=10.0),
@@ -172,7 +183,7 @@ def test_infeasible_problem_raises_with_ipopt_status() -> None:
     """A limit that passes the pre-checks but still cannot follow the speed band:
     IPOPT reports failure, the error carries its status and names the likely limits."""
     cfg = dataclasses.replace(SMALL, torque_limit=8.0, spring=NoSpring())
-    ocp.check_feasible(cfg)  # not provably infeasible before solving
+    diagnose.refuse_infeasible(cfg)  # not provably infeasible before solving
     with pytest.raises(OcpSolveError) as info:
         ocp.solve(cfg)
     assert info.value.status and info.value.status != "Solve_Succeeded"
@@ -186,17 +197,28 @@ def test_bad_inputs_raise() -> None:
     with pytest.raises(ValueError, match="basis"):
         ocp.SpeedBounds(basis="distance")
     with pytest.raises(ValueError, match="theta"):
-        ocp.speed_bounds(OcpConfig(bounds=SpeedBounds(basis="angle")))
+        ocp_bounds.speed_bounds(OcpConfig(bounds=SpeedBounds(basis="angle")))
     with pytest.raises(ValueError, match="rpm"):
         OcpConfig(rpm=0.0)
     with pytest.raises(ValueError, match="alpha"):
         OcpConfig(alpha=-1.0)
+    with pytest.raises(ValueError, match="intervals"):
+        OcpConfig(intervals=30.0)
+    # the face checks its arguments before any solve
+    with pytest.raises(ValueError, match="n_jobs"):
+        ocp.solve(SMALL, n_jobs=0)
+    with pytest.raises(ValueError, match=r"designs\[0\]"):
+        ocp.solve_starts(SMALL, designs=[np.zeros(3)])
+    with pytest.raises(ValueError, match="designs"):
+        ocp.solve_starts(SMALL, designs=[])
+    with pytest.raises(TypeError, match="result"):
+        resimulate("x")
 
 
 def test_speed_bounds_shape() -> None:
     cfg = OcpConfig()
     assert cfg.n == 2100  # the paper's horizon at 600 RPM
-    lb, ub = ocp.speed_bounds(cfg)
+    lb, ub = ocp_bounds.speed_bounds(cfg)
     w = cfg.mean_speed
     assert lb[0] == ub[0] == 0.0 and ub[-1] == 0.0
     mid = cfg.n // 2
@@ -244,15 +266,15 @@ def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool | str, basis: str
     from ams.core import stagewise
 
     n = 12
-    layout = ocp.Layout(n)
+    layout = transcription.Layout(n)
     cfg = dataclasses.replace(SMALL, intervals=n, bounds=SpeedBounds(basis=basis))
     dconf = dataclasses.replace(cfg.drivetrain(), theta_init=0.0)
-    stage = ocp.stage_function(dconf, SETUP, cfg.sample_time, basis)
+    stage = transcription.stage_function(dconf, SETUP, cfg.sample_time, basis)
     n_par = stage.size1_in(2)
-    assert stage.size1_out(1) == ocp.N_TRAPEZOID_ROWS + (ocp.N_ANGLE_ROWS if basis == "angle"
-                                                         else 0)
+    rows = ocp_bounds.N_ANGLE_ROWS if basis == "angle" else 0
+    assert stage.size1_out(1) == ocp_bounds.N_TRAPEZOID_ROWS + rows
     data = np.zeros((1, n))
-    cost = ocp.objective(layout, cfg.sample_time)
+    cost = transcription.objective(layout, cfg.sample_time)
     nlp = stagewise.build(stage, layout.stage_index(), layout.n_w, data, n_par,
                           compile=compile_c, objective=cost)
     sym = stagewise.build(stage, layout.stage_index(), layout.n_w, data, n_par, compile=False,
@@ -271,7 +293,7 @@ def test_stagewise_derivatives_equal_casadi_ad(compile_c: bool | str, basis: str
         # angles spread over the whole cycle so that every piece of the rows is hit
         wv[layout.theta()] = np.linspace(0.0, 2 * np.pi * cfg.revolutions, n + 1) + 0.01
         wv[layout.omega()] = rng.uniform(0.0, 1.2 * cfg.mean_speed, n + 1)
-    pv = np.array(ocp.nlp_parameters(dataclasses.replace(cfg, alpha=1e-3)))
+    pv = np.array(transcription.nlp_parameters(dataclasses.replace(cfg, alpha=1e-3)))
     assert pv.size == n_par
     lf, lg = 0.7, rng.normal(size=nlp.n_g)
     grad_ref, jac_ref, hess_ref, f_ref, g_ref = (np.asarray(ca.densify(m))
@@ -297,21 +319,20 @@ def test_solve_with_our_derivatives_equals_casadi_ad() -> None:
     with CasADi's own derivatives of the same NLP: the slot is never read."""
     import casadi as ca
 
-    from ams.ocp import solver as ocp_solver
 
     cfg = SMALL
     solver = ocp_solver.solver_for(cfg, SETUP, compile=False)
     opts = {k: v for k, v in ocp_solver.IPOPT_OPTIONS.items() if k != "no_nlp_grad"}
     ref = ca.nlpsol("ref", "ipopt", solver.nlp.nlp, opts)
-    layout = ocp.Layout(cfg.n)
-    lbw, ubw = ocp.variable_bounds(cfg, layout)
-    lbg, ubg = ocp.constraint_bounds(cfg)
-    w0 = np.clip(ocp.inverse_dynamics_guess(cfg, ocp.start_designs(cfg)[0], SETUP), lbw, ubw)
-    sol = ref(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg, p=ocp.nlp_parameters(cfg))
+    layout = transcription.Layout(cfg.n)
+    lbw, ubw = transcription.variable_bounds(cfg, layout)
+    lbg, ubg = ocp_bounds.constraint_bounds(cfg)
+    w0 = np.clip(guess.inverse_dynamics_guess(cfg, guess.start_designs(cfg)[0], SETUP), lbw, ubw)
+    sol = ref(x0=w0, lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg, p=transcription.nlp_parameters(cfg))
     w, stats = solver.solve(cfg, w0)
     assert ref.stats()["success"] and stats["iter_count"] == ref.stats()["iter_count"]
     np.testing.assert_allclose(w, np.asarray(sol["x"]).ravel(), rtol=1e-7, atol=1e-7)
-    assert not np.any(np.asarray(solver.nlp.jac_g(w, ocp.nlp_parameters(cfg))[0]))
+    assert not np.any(np.asarray(solver.nlp.jac_g(w, transcription.nlp_parameters(cfg))[0]))
 
 
 # ------------------------------------------------------- speed bounds in crank angle
@@ -356,12 +377,12 @@ def test_angle_bounds_hold_on_solution_and_resimulation(lower: str) -> None:
         np.testing.assert_allclose(r.omega_ub, ub, atol=1e-12)
         # the bounds in crank angle shape the solution: inside the ramps some node sits
         # on a bound that differs from the envelope 0 <= omega <= (1 + tol) omega_mean
-        ramp = (r.theta > 0) & ((r.theta < c.bounds.ramp_angle + 2 * ocp.angle_step(c))
+        ramp = (r.theta > 0) & ((r.theta < c.bounds.ramp_angle + 2 * ocp_bounds.angle_step(c))
                                 | (r.theta > 2 * np.pi * c.revolutions - c.bounds.ramp_angle))
         on_ub = np.abs(r.omega - r.omega_ub) < 1e-3 * w
         on_lb = (np.abs(r.omega - r.omega_lb) < 1e-3 * w) & (r.omega_lb > 0)
         assert np.any(ramp[:-1] & (on_ub | on_lb)[:-1])
-        _check_resimulation(r, resimulate.resimulate(r, open_loop=False))
+        _check_resimulation(r, resimulate(r, open_loop=False))
         theta_sim, omega_sim = _open_loop(r)
         lb_sim, ub_sim = _angle_envelope(c, theta_sim)
         # near theta = 0 and E the ramp bounds go like sqrt, whose slope diverges, so a
@@ -376,7 +397,7 @@ def test_angle_bounds_hold_on_solution_and_resimulation(lower: str) -> None:
             end = 2 * np.pi * c.revolutions
             near = np.minimum(np.abs(theta_sim - c.bounds.ramp_angle),
                               np.abs(theta_sim - (end - c.bounds.ramp_angle)))
-            far = near > 2 * ocp.angle_step(c)
+            far = near > 2 * ocp_bounds.angle_step(c)
             assert np.max(np.maximum(lb_sim - omega_sim, 0.0)[far]) < 0.005 * w
         assert abs(theta_sim[-1] - 2 * np.pi * c.revolutions) < 0.005 * 2 * np.pi
 
@@ -407,7 +428,7 @@ def test_compiled_library_key_follows_the_structure() -> None:
     dconf = dataclasses.replace(SMALL.drivetrain(), theta_init=0.0)
 
     def key(ts: float = SMALL.sample_time, basis: str = "time") -> str:
-        stage = ocp.stage_function(dconf, SETUP, ts, basis)
+        stage = transcription.stage_function(dconf, SETUP, ts, basis)
         return stagewise.structure_key(stage, stage.size1_in(2))
 
     assert key() == key()
@@ -421,9 +442,9 @@ def test_plateau_edge_decided_on_node_indices(rpm: float) -> None:
     exactly at that node and ends exactly that many nodes before the end, whatever
     the floating-point ramp fraction."""
     cfg = OcpConfig(rpm=rpm)
-    lb, ub = ocp.speed_bounds(cfg)
+    lb, ub = ocp_bounds.speed_bounds(cfg)
     steps, n, w = int(round(60000.0 / rpm)), cfg.n, cfg.mean_speed
-    assert abs(ocp.ramp_steps(cfg) - steps) < 1e-9
+    assert abs(ocp_bounds.ramp_steps(cfg) - steps) < 1e-9
     for k in (steps, n - steps):
         assert lb[k] == pytest.approx(0.9 * w, rel=1e-15) and ub[k] == pytest.approx(1.1 * w)
     assert lb[steps - 1] == 0.0 and lb[n - steps + 1] == 0.0

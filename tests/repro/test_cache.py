@@ -165,7 +165,7 @@ def _copy_repository(tmp_path):
 #: Loaded at import time by ``ams.adaptive.points`` through ``pkgutil`` over ``ams.ocp`` (an
 #: import built at run time, which the scan does not follow by design, see the README),
 #: and used by no result that does not import it by name. A known gap of the static scan.
-RUNTIME_ONLY = frozenset({"ams.ocp.resimulate"})
+RUNTIME_ONLY = frozenset({"ams.ocp.resimulation"})
 
 
 @functools.cache

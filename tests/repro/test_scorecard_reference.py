@@ -34,3 +34,20 @@ def test_reference_comparison_catches_a_changed_number(tmp_path):
     assert "new row" in scorecard_reference.differences(
         [row, dataclasses.replace(row, id="a.y")], ref)[0]
     assert "no longer" in scorecard_reference.differences([], ref)[0]
+
+
+def test_every_timing_row_is_left_out_of_the_reference(tmp_path):
+    """Rows whose id ends in ``seconds`` are timings, ``design.seconds`` as much as
+    ``fem.nonlinear_solve_seconds``: neither written nor compared."""
+    assert all(scorecard_reference.is_timing(rid) for rid in
+               ("design.seconds", "fem.nonlinear_solve_seconds", "a.solve_seconds"))
+    assert not scorecard_reference.is_timing("design.rms")
+    row = scorecard.Row("a.x", "", 1.0, 2.5, "N m", "", "", "ok", "paper", "result")
+    timing = dataclasses.replace(row, id="design.seconds", ours=21.3)
+    path = tmp_path / "ref.json"
+    scorecard_reference.write_reference([row, timing], path)
+    assert scorecard_reference.load_reference(path) == {"a.x": 2.5}
+    # an older reference that still holds the timing: not a difference either way
+    old = {"a.x": 2.5, "design.seconds": 20.0}
+    assert scorecard_reference.differences([row, timing], old) == []
+    assert scorecard_reference.differences([row], old) == []

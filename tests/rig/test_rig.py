@@ -16,6 +16,7 @@ from ams.rig import model_link, plant
 from ams.rig.controller import PIGains, SpeedController, design_gains
 from ams.rig.cycle import DriveCycle
 from ams.rig.encoder import Encoder, SpeedEstimator
+from ams.rig.experiment import Case
 from ams.rig.plant import ALL_MISMATCHES, MISMATCH_NAMES, NO_MISMATCHES, Mismatches
 from ams.rig.run import RigSettings, run_rig
 
@@ -113,10 +114,10 @@ def test_encoder_quantisation_and_speed_estimate() -> None:
     # the raw difference is off by up to one count per sample; the filter shrinks it
     assert np.max(np.abs(steady - w)) < enc.resolution / TS
     assert np.std(steady) < 0.5 * enc.resolution / TS
-    with pytest.raises(ValueError, match="cpr"):
-        Encoder(0)
-    with pytest.raises(ValueError, match="cutoff"):
-        SpeedEstimator(enc, TS, cutoff=3000.0)
+    with pytest.raises(ValueError, match="cpr"):  # the settings refuse it
+        RigSettings(cpr=0)
+    with pytest.raises(ValueError, match="cutoff .* Nyquist"):  # the settings refuse it
+        RigSettings(rate=4000.0, cutoff=3000.0)
 
 
 def test_saturation_and_anti_windup() -> None:
@@ -197,10 +198,16 @@ def test_bad_input_raises() -> None:
     cyc = DriveCycle(600.0)
     n = 400
     ref = cyc.linear_reference(np.arange(n) * TS)
-    slow = RigSettings(rate=250.0, substeps=1, mismatches=ALL_MISMATCHES)
+    slow = RigSettings(rate=250.0, substeps=1, cutoff=100.0, mismatches=ALL_MISMATCHES)
     with pytest.raises(ValueError, match="cannot resolve|needs <="):
         run_rig(ref, np.zeros(n), model_link.MINIMAL_SETTING, slow)
     with pytest.raises(ValueError, match="rate"):
         RigSettings(rate=0.0)
     with pytest.raises(ValueError, match="feedforward .* 3 entries"):
-        SpeedController(design_gains(15.0, 0.01), np.zeros(3), np.zeros(4), TS, LIMIT)
+        run_rig(np.zeros(3), np.zeros(4), model_link.MINIMAL_SETTING)
+    with pytest.raises(ValueError, match="reference .* within"):  # RPM given as rad/s
+        run_rig(np.full(3, 6e4), np.zeros(3), model_link.MINIMAL_SETTING)
+    with pytest.raises(ValueError, match="settings"):
+        run_rig(ref, np.zeros(n), model_link.MINIMAL_SETTING, settings="fast")
+    with pytest.raises(ValueError, match="feedback"):
+        Case("x", 1, False, False, False)

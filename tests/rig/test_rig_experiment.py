@@ -14,7 +14,7 @@ from ams.results.rig import ilc as rig_ilc
 from ams.rig import experiment, ilc, model_link, preset
 from ams.rig.plant import ALL_MISMATCHES
 from ams.rig.run import RigSettings
-from ams.springs import models as springs
+from ams.springs.prototype import prototype_torque
 
 
 @pytest.fixture(scope="module")
@@ -49,8 +49,8 @@ def test_case_inputs_follow_table5(small_pair) -> None:
         np.testing.assert_allclose(inp.design, expected)
         if case.optimised_angles:  # the co-design's spring, whichever equal design it is
             th = np.linspace(0, 2 * np.pi, 91)
-            np.testing.assert_allclose(springs.prototype_torque(th, *inp.design),
-                                       springs.prototype_torque(th, *ams.design), atol=1e-9)
+            np.testing.assert_allclose(prototype_torque(th, *inp.design),
+                                       prototype_torque(th, *ams.design), atol=1e-9)
         if not case.optimised_reference:  # linear segments: piecewise linear, max = mean speed
             assert np.max(inp.reference) == pytest.approx(minimal.omega_ub.max() / 1.1)
     with pytest.raises(ValueError, match="multiple"):

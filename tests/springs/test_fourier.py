@@ -9,22 +9,25 @@ from hypothesis import strategies as st
 
 from ams.drivetrain import targets
 from ams.springs import fourier
-from ams.springs import models as springs
+from ams.springs.inertia import magnet_energy, rotor_inertia
+from ams.springs.series import FourierSeriesSpring
 
-SIGNAL = springs.FourierSpring((1, 2, 5, 7), (0.8, 3.0, 0.7, 0.2), (0.5, 0.3, -0.1, 0.05))
+SIGNAL = FourierSeriesSpring((1, 2, 5, 7), polar=True)
+#: Amplitudes (N m) and phases (rad) of the units of SIGNAL.
+AMPLITUDES, PHASES = (0.8, 3.0, 0.7, 0.2), (0.5, 0.3, -0.1, 0.05)
+DESIGN = np.ravel(np.column_stack([AMPLITUDES, PHASES]))
 
 
 def _signal(theta):
-    return springs.fourier_spring_torque(theta, SIGNAL)
+    return SIGNAL.torque(theta, DESIGN)
 
 
 def test_reconstructs_known_signal_exactly_uniform():
     th = np.linspace(0, 2 * np.pi, 64, endpoint=False)
     dec = fourier.decompose(th, _signal(th), max_order=10)
-    spring = fourier.units(dec, n_units=4)
-    assert spring.orders == SIGNAL.orders
-    assert np.allclose(spring.amplitudes, SIGNAL.amplitudes, atol=1e-12)
-    assert np.allclose(spring.phases, SIGNAL.phases, atol=1e-12)
+    spring, p = fourier.units(dec, n_units=4)
+    assert spring == SIGNAL
+    assert np.allclose(p, DESIGN, atol=1e-12)
     assert dec.residual_rms < 1e-12
     assert abs(dec.mean) < 1e-12
     # The uniform fit is the DFT.
@@ -40,23 +43,22 @@ def test_invariant_to_grid_shift_and_nonuniform(shift, seed):
     for th in (np.linspace(0, 2 * np.pi, 40, endpoint=False) + shift,
                np.sort(rng.uniform(0, 2 * np.pi, 60)) + shift):
         dec = fourier.decompose(th, _signal(th), max_order=8)
-        spring = fourier.units(dec, n_units=4)
-        assert np.allclose(spring.amplitudes, SIGNAL.amplitudes, atol=1e-9)
-        assert np.allclose(spring.phases, SIGNAL.phases, atol=1e-9)
+        _, p = fourier.units(dec, n_units=4)
+        assert np.allclose(p, DESIGN, atol=1e-9)
 
 
 def test_unsorted_and_closing_sample():
     th = np.linspace(0, 2 * np.pi, 33)  # includes theta = 2 pi, same torque as 0
     perm = np.random.default_rng(1).permutation(th.size)
     dec = fourier.decompose(th[perm], _signal(th)[perm], max_order=8)
-    assert np.allclose(fourier.units(dec, 4).amplitudes, SIGNAL.amplitudes, atol=1e-12)
+    assert np.allclose(fourier.units(dec, 4)[1][0::2], AMPLITUDES, atol=1e-12)
 
 
 def test_truncation_error_follows_parseval():
     th = np.linspace(0, 2 * np.pi, 128, endpoint=False)
     dec = fourier.decompose(th, _signal(th), max_order=10)
     err = fourier.truncation_error(dec, th, _signal(th))
-    amps_sorted = np.sort(np.asarray(SIGNAL.amplitudes))[::-1]
+    amps_sorted = np.sort(np.asarray(AMPLITUDES))[::-1]
     for k in range(5):
         expected = np.sqrt(np.sum(amps_sorted[k:] ** 2) / 2)
         assert err[k] == pytest.approx(expected, abs=1e-12)
@@ -85,8 +87,6 @@ def test_slider_crank_target_has_zero_mean_and_matches_finite_differences():
     energy = [0.5 * 2.0 * (targets.slider_crank_velocity_ratio(th + s, 0.05, 0.15) * omega) ** 2
               for s in (h, -h)]
     assert np.allclose((energy[0] - energy[1]) / (2 * h), torque, atol=1e-6)
-    with pytest.raises(ValueError, match="crank"):
-        targets.slider_crank_position(0.0, 0.2, 0.1)
 
 
 def test_unit_energies_use_eq6():
@@ -94,8 +94,8 @@ def test_unit_energies_use_eq6():
     dec = fourier.decompose(th, _signal(th), max_order=10)
     out = fourier.unit_energies(dec)
     i = int(np.flatnonzero(dec.orders == 2)[0])
-    assert out["energy"][i] == pytest.approx(springs.magnet_energy(3.0, 2))
-    assert out["inertia"][i] == pytest.approx(springs.rotor_inertia(3.0, 2))
+    assert out["energy"][i] == pytest.approx(magnet_energy(3.0, 2))
+    assert out["inertia"][i] == pytest.approx(rotor_inertia(3.0, 2))
 
 
 @pytest.mark.parametrize(

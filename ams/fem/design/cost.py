@@ -16,7 +16,7 @@ A profile taken from a geometry's own FE torque gives that geometry ``l`` = the 
 match of 100 %.
 
 **Magnet budget.** Eq. 10 alone rewards every bit of magnet that shapes the curve: left
-free, a search fills the envelope (the thickest magnets), and the rotor grows far heavier
+free, a search fills the geometry limits (the thickest magnets), and the rotor grows far heavier
 than the scaling law of Eq. 6 assumes. The paper sizes its nominal geometry by that law
 (Sec. 4.1): the magnet volume ``V_b = E_magnet / (eta E_rho)`` (Eq. 6a divided by the
 density), with ``E_magnet = A/n`` for ``A sin(n theta)`` (the reading of Eq. 6 that
@@ -34,15 +34,16 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from ...core.checks import check_instance, check_integer, check_number, check_vector
+from ...core.checks import check_instance, check_number, check_vector
 from ...core.params import default_setup
-from ...springs import models as springs
-from ..mesh import MeshSpec, build_mesh
-from ..solver import ConvergenceError, prepare
-from ..torque import torque_curve
+from ...springs.sine import sine_unit_torque
+from ..mesh import MeshSpec, mesh_geometry
+from ..solver import ConvergenceError, field_model
+from ..torque import torque_sweep
 from .space import DesignSpace, InfeasibleDesign, magnet_area, make_vector, to_geometry
 
 #: Design mesh: 2.5-degree cells, 1 mm radially at the gap, 3 gap layers (36 angles need
@@ -56,15 +57,12 @@ N_FEM = 36
 
 def angles(n: int = N_FEM) -> np.ndarray:
     """``n`` rotor angles (rad) over one revolution, ``2 pi k / n``."""
-    n = check_integer("n", n, low=2, high=10**5)
     return np.arange(n) * (2 * np.pi / n)
 
 
 def potential(torque: np.ndarray, n_fine: int = 1440) -> np.ndarray:
     """``U = -int T d theta`` (J or J/m) on ``n_fine`` angles of one revolution, from the
     trigonometric interpolant of ``torque`` sampled at :func:`angles` (its mean dropped)."""
-    torque = check_vector("torque (N m)", torque, min_size=2)
-    n_fine = check_integer("n_fine", n_fine, low=2, high=10**7)
     t = np.asarray(torque, dtype=float)
     c = np.fft.rfft(t) / t.size
     k = np.arange(c.size)
@@ -78,14 +76,11 @@ def potential(torque: np.ndarray, n_fine: int = 1440) -> np.ndarray:
 
 def energy_content(torque: np.ndarray) -> float:
     """``E = max U - min U`` (J, or J/m for a 2D torque) of a sampled torque (Eq. 12)."""
-    torque = check_vector("torque (N m)", torque, min_size=2)
     return float(np.ptp(potential(torque)))
 
 
 def axial_length(wanted: np.ndarray, torque_2d: np.ndarray) -> float:
     """Eq. 12: the axial length ``l`` (m) that gives ``l T_FEM`` the energy of ``T_w``."""
-    wanted = check_vector("wanted (N m)", wanted, min_size=2)
-    torque_2d = check_vector("torque_2d (N m/m)", torque_2d, size=wanted.size)
     e = energy_content(torque_2d)
     if not e > 0:
         raise InfeasibleDesign("the candidate's torque is zero: no axial length matches")
@@ -94,8 +89,6 @@ def axial_length(wanted: np.ndarray, torque_2d: np.ndarray) -> float:
 
 def mismatch(wanted: np.ndarray, torque_2d: np.ndarray) -> tuple[float, float]:
     """Eq. 10 with Eq. 12: ``(||T_w - l T_FEM|| / ||T_w||, l)``."""
-    wanted = check_vector("wanted (N m)", wanted, min_size=2)
-    torque_2d = check_vector("torque_2d (N m/m)", torque_2d, size=wanted.size)
     w = np.asarray(wanted, dtype=float)
     length = axial_length(w, torque_2d)
     return float(np.linalg.norm(w - length * np.asarray(torque_2d)) / np.linalg.norm(w)), length
@@ -103,40 +96,38 @@ def mismatch(wanted: np.ndarray, torque_2d: np.ndarray) -> tuple[float, float]:
 
 def torque_match(wanted: np.ndarray, torque_2d: np.ndarray) -> float:
     """The torque match in % (module docstring)."""
-    wanted = check_vector("wanted (N m)", wanted, min_size=2)
-    torque_2d = check_vector("torque_2d (N m/m)", torque_2d, size=wanted.size)
     return 100.0 * max(0.0, 1.0 - mismatch(wanted, torque_2d)[0])
 
 
 def magnet_budget(wanted: np.ndarray) -> float:
     """The magnet volume ``V_b`` (m^3) the Eq. 6 scaling law gives the wanted torque (N m):
     ``E / 2 / (eta E_rho)`` with ``E`` its energy content (module docstring)."""
-    wanted = check_vector("wanted (N m)", wanted, min_size=2)
     m = default_setup().magnet
     return 0.5 * energy_content(wanted) / (m.utilisation * m.energy_density)
 
 
 def design_cost(mis: float, volume: float, budget: float) -> float:
     """``mismatch + max(0, V / V_b - 1)`` (module docstring); volumes in m^3."""
-    check_number("mis (-)", mis, allow_zero=True)
-    check_number("volume (m^3)", volume, allow_zero=True)
+    for name, value in (("mis (-)", mis), ("volume (m^3)", volume)):
+        check_number(name, value, allow_zero=True)
     if budget != np.inf:  # inf: no budget
         check_number("budget (m^3)", budget)
+    return _penalised(mis, volume, budget)
+
+
+def _penalised(mis: float, volume: float, budget: float) -> float:
+    """:func:`design_cost` of checked numbers."""
     return float(mis + max(0.0, volume / budget - 1.0))
 
 
 def wanted_sine(amplitude: float = 10.0, order: int = 2, n: int = N_FEM) -> np.ndarray:
     """The paper's wanted profile: ``A sin(n theta)`` (N m) at :func:`angles` (Sec. 4.1)."""
-    check_number("amplitude (N m)", amplitude)
-    order = check_integer("order", order, low=1, high=1000)
-    n = check_integer("n", n, low=2, high=10**5)
-    return np.asarray(springs.sine_unit_torque(angles(n), amplitude, order))
+    return np.asarray(sine_unit_torque(angles(n), amplitude, order))
 
 
 def features(wanted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Zero crossings of the wanted torque (rad): attractors (``dT/dtheta < 0``, stable) and
     repellers (``dT/dtheta > 0``), located on the trigonometric interpolant."""
-    wanted = check_vector("wanted (N m)", wanted, min_size=2)
     th = np.arange(1440) * (2 * np.pi / 1440)
     c = np.fft.rfft(np.asarray(wanted, dtype=float)) / len(wanted)
     k = np.arange(c.size)
@@ -151,10 +142,9 @@ def features(wanted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.mod(zero[t1 < t0], 2 * np.pi), np.mod(zero[t1 > t0], 2 * np.pi)
 
 
-def space_for(wanted: np.ndarray, **kw) -> DesignSpace:
+def space_for(wanted: np.ndarray, **kw: Any) -> DesignSpace:
     """Eq. 11: a design space with ``N_A + N_R`` magnets per ring, nominal centres on the
     wanted profile's first repeller (``kw`` passes on to :class:`DesignSpace`)."""
-    wanted = check_vector("wanted (N m)", wanted, min_size=2)
     att, rep = features(wanted)
     n = att.size + rep.size
     if n < 2:
@@ -168,8 +158,6 @@ def smart_start(space: DesignSpace, wanted: np.ndarray) -> np.ndarray:
     opposite on the rotor (each pair repels at ``theta = 0``, a repeller), nominal coverage
     0.8 and the largest thickness (the most torque per metre, so the shortest unit by
     Eq. 12; the magnet budget then trims it)."""
-    check_instance("space", space, DesignSpace)
-    wanted = check_vector("wanted (N m)", wanted, min_size=2)
     att, rep = features(wanted)
     z = np.sort(np.concatenate([att, rep]))
     nominal = space.base + np.arange(space.n_magnets) * space.pitch
@@ -184,15 +172,12 @@ def smart_start(space: DesignSpace, wanted: np.ndarray) -> np.ndarray:
 def symmetric_start(space: DesignSpace) -> np.ndarray:
     """A fully symmetric start, blind to the profile: equal magnets (coverage 0.6, mid
     thickness) evenly spaced from ``base``, alternating polarity on both rings alike."""
-    check_instance("space", space, DesignSpace)
     alt = np.arange(space.n_magnets) % 2
     return make_vector(space, alt, 0.6, 0.5 * sum(space.thickness), 0.0)
 
 
 def random_start(space: DesignSpace, seed: int) -> np.ndarray:
     """A random feasible vector (uniform in the bounds, redrawn until feasible)."""
-    check_instance("space", space, DesignSpace)
-    seed = check_integer("seed", seed, low=0, high=2**63)
     rng = np.random.default_rng(seed)
     lo, hi = space.bounds()
     for _ in range(1000):
@@ -224,6 +209,27 @@ class Evaluation:
     cost: float = np.inf
 
 
+@dataclass(frozen=True, eq=False)
+class DesignProblem:
+    """What every evaluation of a search shares: the design ``space``, the ``wanted`` torque
+    (N m) at the rotor angles :func:`angles` (``len(wanted)`` of them), the mesh ``spec``
+    and the Newton tolerance ``tol`` (relative residual, -). Checked on construction;
+    ``wanted`` is stored as a float array."""
+
+    space: DesignSpace
+    wanted: np.ndarray
+    spec: MeshSpec = DESIGN_MESH
+    tol: float = DESIGN_TOL
+
+    def __post_init__(self) -> None:
+        for name, value, kind in (("space", self.space, DesignSpace),
+                                  ("spec", self.spec, MeshSpec)):
+            check_instance(name, value, kind)
+        object.__setattr__(self, "wanted", check_vector("wanted (N m)", self.wanted,
+                                                        min_size=2))
+        check_number("tol (-)", self.tol)
+
+
 def evaluate(space: DesignSpace, wanted: np.ndarray, x: np.ndarray,
              spec: MeshSpec = DESIGN_MESH, tol: float = DESIGN_TOL,
              budget: float | None = None) -> Evaluation:
@@ -231,44 +237,31 @@ def evaluate(space: DesignSpace, wanted: np.ndarray, x: np.ndarray,
     score it; ``budget`` is the magnet volume ``V_b`` (m^3; default :func:`magnet_budget`,
     ``inf``: no budget). Never raises for a bad candidate: infeasible or failed ones come
     back with ``mismatch = inf`` and the reason (a black box must not throw)."""
+    problem = DesignProblem(space, wanted, spec, tol)
+    if budget is not None and budget != np.inf:
+        check_number("budget (m^3)", budget)
+    return evaluate_in(problem, x, budget)
+
+
+def evaluate_in(problem: DesignProblem, x: np.ndarray,
+                budget: float | None = None) -> Evaluation:
+    """:func:`evaluate` of the design vector ``x`` (thickness in m, the rest fractions or
+    integers) in a validated ``problem``, magnet budget ``budget`` (m^3; default
+    :func:`magnet_budget`): the searches' call, without the argument checks."""
+    space, wanted = problem.space, problem.wanted
     budget = magnet_budget(wanted) if budget is None else float(budget)
-    check_instance("space", space, DesignSpace)
-    wanted = check_vector("wanted (N m)", wanted, min_size=2)
-    check_instance("spec", spec, MeshSpec)
-    check_number("tol (-)", tol)
     t0 = time.perf_counter()
     xt = tuple(float(v) for v in x)
     try:
         geom = to_geometry(space, np.asarray(x))
-        model = prepare(build_mesh(geom, spec))
-        tc = torque_curve(model, angles(len(wanted)), tol=tol, with_maxwell=False)
+        model = field_model(mesh_geometry(geom, problem.spec))
+        tc = torque_sweep(model, angles(len(wanted)), problem.tol, with_maxwell=False)
         mis, length = mismatch(wanted, tc.torque)
     except (InfeasibleDesign, ConvergenceError, ValueError) as err:
         return Evaluation(xt, np.inf, 0.0, np.nan, (), str(err), time.perf_counter() - t0)
     vol = length * magnet_area(geom)
     return Evaluation(xt, mis, 100.0 * max(0.0, 1.0 - mis), length,
                       tuple(float(v) for v in tc.torque), "", time.perf_counter() - t0,
-                      vol, design_cost(mis, vol, budget))
+                      vol, _penalised(mis, vol, budget))
 
 
-__all__ = [
-    "DESIGN_MESH",
-    "DESIGN_TOL",
-    "N_FEM",
-    "Evaluation",
-    "angles",
-    "axial_length",
-    "design_cost",
-    "energy_content",
-    "evaluate",
-    "features",
-    "magnet_budget",
-    "mismatch",
-    "potential",
-    "random_start",
-    "smart_start",
-    "space_for",
-    "symmetric_start",
-    "torque_match",
-    "wanted_sine",
-]

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...core.checks import check_finite, check_instance, check_number
 from ..geometry import TWO_PI, Part, SpringGeometry
 from ..materials import MU0, BHCurve, LinearMaterial
 
@@ -24,7 +23,8 @@ def _pt(r: float, a: float) -> str:
     return f"{1e3 * r * np.cos(a):.6f}, {1e3 * r * np.sin(a):.6f}"
 
 
-def _ring_regions(part: Part, group: int, lines: list[str]) -> list[tuple]:
+def _ring_regions(part: Part, group: int,
+                  lines: list[str]) -> list[tuple[float, float, str, str | None, int]]:
     """Draw one ring; return its region labels (r, angle, material, magdir or None)."""
     radii = list(part.breakpoints())
     mags = [m for m in part.magnets if not m.full_ring]
@@ -63,16 +63,9 @@ def _ring_regions(part: Part, group: int, lines: list[str]) -> list[tuple]:
 def femm_script(geometry: SpringGeometry, depth: float, angles: np.ndarray,
                 mesh_size: float = 0.5e-3) -> str:
     """The FEMM Lua script (module docstring) for ``geometry`` at axial ``depth`` (m), rotor
-    angles ``angles`` (rad, increasing), mesh size ``mesh_size`` (m) in the regions."""
-    check_instance("geometry", geometry, SpringGeometry)
-    check_number("depth (m)", depth)
-    angles = check_finite("angles (rad)", angles)
-    check_number("mesh_size (m)", mesh_size)
-    if not np.isfinite(depth) or depth <= 0:
-        raise ValueError(f"depth must be > 0 m, got {depth}")
+    angles ``angles`` (rad, a non-empty increasing 1D array), mesh size ``mesh_size`` (m) in
+    the regions."""
     angles = np.asarray(angles, dtype=float)
-    if angles.ndim != 1 or angles.size < 1 or np.any(np.diff(angles) <= 0):
-        raise ValueError("angles must be a non-empty increasing 1D array (rad)")
     for m in geometry.magnets():
         if m.pattern != "radial":
             raise ValueError("the FEMM export draws radial magnets only")
@@ -128,4 +121,3 @@ def femm_script(geometry: SpringGeometry, depth: float, angles: np.ndarray,
     return "\n".join(lines) + "\n"
 
 
-__all__ = ["femm_script"]

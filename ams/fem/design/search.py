@@ -29,21 +29,22 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from joblib import Parallel, delayed
+from numpy.typing import ArrayLike
 from scipy.optimize import minimize
 from tqdm import tqdm
 
-from ...core.checks import check_bool, check_instance, check_integer, check_number, check_vector
+from ...core.checks import check_bool, check_integer, check_number
 from ...repro import cache
 from .. import assemble, factor, fields, geometry, materials, mesh, solver, torque
 from ..mesh import MeshSpec
 from . import cost as design_cost
 from . import space as design_space
-from .cost import DESIGN_MESH, DESIGN_TOL, Evaluation, evaluate
-from .space import DesignSpace
-from .space import check_vector as check_design
+from .cost import DESIGN_MESH, DESIGN_TOL, DesignProblem, Evaluation, evaluate_in
+from .space import DesignSpace, InfeasibleDesign
 
 #: Modules whose source is part of every evaluation-log key.
 CODE = (assemble, design_cost, design_space, factor, fields, geometry, materials, mesh, solver,
@@ -82,32 +83,24 @@ class SearchResult:
         return int(self.history.size)
 
 
-def _key(x: np.ndarray) -> str:
+def _key(x: ArrayLike) -> str:
     return ",".join(f"{v:.10g}" for v in np.asarray(x, dtype=float))
 
 
 class Evaluator:
-    """Scores candidates in batches (``n_jobs`` processes), with the per-evaluation log;
-    ``wanted`` is the wanted torque (N m) at the rotor angles, ``tol`` the Newton tolerance
-    (relative residual, -), evaluation times in s."""
+    """Scores candidates of a checked ``problem`` in batches (``n_jobs`` processes), with the
+    per-evaluation log; evaluation times in s."""
 
-    def __init__(self, space: DesignSpace, wanted: np.ndarray, spec: MeshSpec = DESIGN_MESH,
-                 tol: float = DESIGN_TOL, n_jobs: int = 2, log: bool = True,
+    def __init__(self, problem: DesignProblem, n_jobs: int = 2, log: bool = True,
                  fresh: bool = False, progress: str | None = None):
-        check_instance("space", space, DesignSpace)
-        wanted = check_vector("wanted (N m)", wanted, min_size=2)
-        check_instance("spec", spec, MeshSpec)
-        check_number("tol (-)", tol)
-        n_jobs = check_integer("n_jobs", n_jobs, low=1, high=1024)
-        check_bool("log", log)
-        check_bool("fresh", fresh)
-        self.space, self.wanted, self.spec, self.tol = space, np.asarray(wanted), spec, tol
+        self.problem = problem
         self.n_jobs = n_jobs
         self.seen: dict[str, Evaluation] = {}
         self.path: Path | None = None
         if log:
-            key = cache.cache_key("design_evals", {"space": space, "wanted": self.wanted,
-                                                   "spec": spec, "tol": tol},
+            key = cache.cache_key("design_evals", {"space": problem.space,
+                                                   "wanted": problem.wanted,
+                                                   "spec": problem.spec, "tol": problem.tol},
                                   sys.modules[__name__], CODE)
             self.path = LOG_DIR / f"{key}.jsonl"
             if fresh and self.path.exists():
@@ -139,7 +132,7 @@ class Evaluator:
             self.parallel.__enter__()
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         if self.parallel is not None:
             self.parallel.__exit__(*exc)
         self.bar.close()
@@ -150,10 +143,9 @@ class Evaluator:
         uniq = list({_key(x): x for x in todo}.values())
         if uniq:
             if self.parallel is not None and len(uniq) > 1:
-                evs = self.parallel(delayed(evaluate)(self.space, self.wanted, x, self.spec,
-                                                      self.tol) for x in uniq)
+                evs = self.parallel(delayed(evaluate_in)(self.problem, x) for x in uniq)
             else:
-                evs = [evaluate(self.space, self.wanted, x, self.spec, self.tol) for x in uniq]
+                evs = [evaluate_in(self.problem, x) for x in uniq]
             for ev in evs:
                 self._record(ev)
         self.n_cached += len(xs) - len(todo)
@@ -187,7 +179,9 @@ class Evaluator:
                 fh.write(json.dumps(d) + "\n")
 
     def result(self, optimiser: str, seconds: float, stop: str) -> SearchResult:
-        """The search's outcome so far."""
+        """The search's outcome so far (after at least one candidate)."""
+        if self.best is None:
+            raise RuntimeError("no candidate was evaluated")
         return SearchResult(optimiser, self.best, np.asarray(self.history), self.n_new,
                             self.n_cached, self.n_failed, self.eval_seconds, seconds, stop,
                             np.asarray(self.costs))
@@ -201,14 +195,20 @@ def run_nomad(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
     ``max_seconds`` of wall time or NOMAD's own convergence. ``spec`` and ``tol``: mesh and
     Newton tolerance of every evaluation; ``log``: use the evaluation log (``fresh``:
     start it anew)."""
-    check_instance("space", space, DesignSpace)
-    x0 = check_vector("x0", x0, size=space.size)
-    check_design(space, x0)  # NOMAD crashes (segfault) on a start outside the bounds
+    problem = DesignProblem(space, wanted, spec, tol)
+    reason = space.infeasibility(x0)  # NOMAD crashes (segfault) on a start outside the bounds
+    if reason:
+        raise InfeasibleDesign(f"x0: {reason}")
     max_evals = check_integer("max_evals", max_evals, low=1, high=10**7)
     check_number("max_seconds (s)", max_seconds, at_most=1e6)
     seed = check_integer("seed", seed, low=0, high=2**31)
     n_jobs = check_integer("n_jobs", n_jobs, low=1, high=1024)
-    import PyNomad
+    for name, value in (("log", log), ("fresh", fresh)):
+        check_bool(name, value)
+    try:
+        import PyNomad
+    except ImportError as exc:  # an optional extra
+        raise ImportError('the NOMAD search needs PyNomadBBO: pip install "ams[nomad]"') from exc
 
     lo, hi = space.bounds()
     params = ["BB_OUTPUT_TYPE OBJ", f"MAX_BB_EVAL {int(max_evals)}",
@@ -220,9 +220,8 @@ def run_nomad(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
               "QUAD_MODEL_SEARCH false", "NM_SEARCH false", "DIRECTION_TYPE ORTHO 2N",
               "EVAL_QUEUE_SORT DIR_LAST_SUCCESS"]
     t0 = time.perf_counter()
-    with Evaluator(space, wanted, spec, tol, n_jobs=n_jobs, log=log, fresh=fresh,
-                   progress=progress) as ev:
-        def block(b):
+    with Evaluator(problem, n_jobs=n_jobs, log=log, fresh=fresh, progress=progress) as ev:
+        def block(b: Any) -> list[bool]:
             try:
                 xs = [np.array([b.get_x(k).get_coord(i) for i in range(space.size)])
                       for k in range(b.size())]
@@ -249,24 +248,26 @@ def run_scipy(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
               tol: float = DESIGN_TOL) -> SearchResult:
     """SciPy's bounded Powell search over the continuous entries from ``x0``, polarities
     fixed (module docstring); stops after ``max_evals`` evaluations or ``max_seconds``."""
-    check_instance("space", space, DesignSpace)
-    x0 = check_vector("x0", x0, size=space.size)
-    check_design(space, x0)
+    problem = DesignProblem(space, wanted, spec, tol)
+    reason = space.infeasibility(x0)
+    if reason:
+        raise InfeasibleDesign(f"x0: {reason}")
     max_evals = check_integer("max_evals", max_evals, low=1, high=10**7)
     check_number("max_seconds (s)", max_seconds, at_most=1e6)
+    for name, value in (("log", log), ("fresh", fresh)):
+        check_bool(name, value)
     x0 = np.asarray(x0, dtype=float)
     lo, hi = space.bounds()
     cont = np.array([k == "R" for k in space.kinds()])
     scale = hi[cont] - lo[cont]
     t0 = time.perf_counter()
-    with Evaluator(space, wanted, spec, tol, n_jobs=1, log=log, fresh=fresh,
-                   progress=progress) as ev:
-        def full(z):
+    with Evaluator(problem, n_jobs=1, log=log, fresh=fresh, progress=progress) as ev:
+        def full(z: np.ndarray) -> np.ndarray:
             x = x0.copy()
             x[cont] = lo[cont] + np.clip(z, 0.0, 1.0) * scale
             return x
 
-        def cost(z):
+        def cost(z: np.ndarray) -> float:
             if len(ev.asked) >= max_evals or time.perf_counter() - t0 > max_seconds:
                 raise _Budget
             e = ev.batch([full(z)])[0]
@@ -282,4 +283,3 @@ def run_scipy(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
         return ev.result("SciPy Powell", time.perf_counter() - t0, stop)
 
 
-__all__ = ["LOG_DIR", "Evaluator", "SearchResult", "run_nomad", "run_scipy"]

@@ -7,16 +7,18 @@ wanted torque profile), four entries:
 * ``polarity`` (integer 0 or 1): magnetised radially outward (0) or inward (1);
 * ``coverage`` (-): the magnet's arc as a fraction of the pole pitch ``2 pi / N``;
 * ``thickness`` (m): radial size; rotor magnets sit on the rotor back iron (from
-  ``Envelope.rotor_iron_r`` outward), stator magnets under the stator back iron (inward
-  from ``Envelope.stator_iron_r``);
+  ``GeometryLimits.rotor_iron_r`` outward), stator magnets under the stator back iron
+  (inward from ``GeometryLimits.stator_iron_r``);
 * ``shift`` (-): the centre angle's offset from its nominal place ``base + i 2 pi / N``,
   as a fraction of the pitch.
 
-The envelope (radii, air gap, back irons) is fixed (:class:`Envelope`); the axial length
-is not a design variable (Eq. 12, :mod:`ams.fem.design.cost`). :func:`to_geometry` maps a
-vector to an :class:`~ams.fem.geometry.SpringGeometry` or raises :class:`InfeasibleDesign`
-with the reason (a bound, overlapping magnets, magnets closer than the mesh can resolve),
-before anything is meshed; :func:`from_geometry` is its inverse.
+The geometry limits (radii, air gap, back irons) are fixed (:class:`GeometryLimits`); the
+axial length is not a design variable (Eq. 12, :mod:`ams.fem.design.cost`).
+:meth:`DesignSpace.infeasibility` says why a vector is not a design of the space (a bound,
+its length, a non-integer polarity); :func:`to_geometry` maps a vector to an
+:class:`~ams.fem.geometry.SpringGeometry` or raises :class:`InfeasibleDesign` with the
+reason (also overlapping magnets, magnets closer than the mesh can resolve), before
+anything is meshed; :func:`from_geometry` is its inverse.
 """
 
 from __future__ import annotations
@@ -25,10 +27,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...core.checks import check_finite, check_instance, check_integer, check_number
-from ...core.checks import check_vector as check_vector_of
+from ...core.checks import check_instance, check_integer, check_number, check_vector
 from ..geometry import TWO_PI, Magnet, Part, SpringGeometry
-from ..materials import Material, load_bh_curve
+from ..materials import BHCurve, LinearMaterial, Material, load_bh_curve
 
 FIELDS = ("polarity", "coverage", "thickness", "shift")
 UNITS = {"polarity": "- (0 out, 1 in)", "coverage": "- (of the pitch)", "thickness": "m",
@@ -45,7 +46,7 @@ class InfeasibleDesign(ValueError):
 
 
 @dataclass(frozen=True)
-class Envelope:
+class GeometryLimits:
     """Fixed radii (m) of the spring unit, those of the verification spring
     (:func:`ams.fem.geometry.reference_spring`): rotor ring ``rotor_r_in..rotor_r_out`` with
     its back iron up to ``rotor_iron_r``; stator ring ``stator_r_in..stator_r_out`` with its
@@ -68,12 +69,10 @@ class Envelope:
         check_number("sink (m)", self.sink, allow_zero=True)
         r = (self.rotor_r_in, self.rotor_iron_r, self.rotor_r_out, self.stator_r_in,
              self.stator_iron_r, self.stator_r_out)
-        if not all(np.isfinite(r)) or not all(a < b for a, b in zip(r[:-1], r[1:], strict=True)):
-            raise ValueError(f"envelope radii must increase, rotor_r_in < rotor_iron_r < "
-                             f"rotor_r_out < stator_r_in < stator_iron_r < stator_r_out (m), "
+        if not all(a < b for a, b in zip(r[:-1], r[1:], strict=True)):
+            raise ValueError(f"geometry limits' radii must increase, rotor_r_in < rotor_iron_r "
+                             f"< rotor_r_out < stator_r_in < stator_iron_r < stator_r_out (m), "
                              f"got {r}")
-        if not (np.isfinite(self.sink) and self.sink >= 0):
-            raise ValueError(f"sink depth must be >= 0 m, got {self.sink}")
 
     @property
     def max_thickness(self) -> float:
@@ -86,11 +85,12 @@ class DesignSpace:
     """Table 4: ``n_magnets`` magnets per ring (Eq. 11), nominal centres at
     ``base + i 2 pi / n_magnets`` (rad), bounds per field, ``min_gap`` (rad) the smallest
     angular distance between neighbouring magnets (1.5 cells of the design mesh), and the
-    back iron (``iron``: a B-H curve or a linear material; default FEMM's M-19)."""
+    back iron (``iron``: a B-H curve or a linear material; default FEMM's M-19) inside the
+    fixed radii ``limits``."""
 
     n_magnets: int
     base: float = 0.0
-    envelope: Envelope = Envelope()
+    limits: GeometryLimits = GeometryLimits()
     coverage: tuple[float, float] = (0.3, 0.95)
     thickness: tuple[float, float] = (1.0e-3, 6.0e-3)
     shift: tuple[float, float] = (-0.25, 0.25)
@@ -100,19 +100,19 @@ class DesignSpace:
     def __post_init__(self) -> None:
         check_integer("n_magnets", self.n_magnets, low=2, high=1000)
         check_number("base (rad)", self.base, positive=False)
-        check_instance("envelope", self.envelope, Envelope)
+        check_instance("limits", self.limits, GeometryLimits)
         for name in ("coverage", "thickness", "shift"):
-            lo, hi = check_vector_of(f"{name} (bounds)", getattr(self, name), size=2)
+            lo, hi = check_vector(f"{name} (bounds)", getattr(self, name), size=2)
             if not lo <= hi:
                 raise ValueError(f"{name} must be (lower, upper) with lower <= upper, got "
                                  f"{getattr(self, name)!r}")
         check_number("min_gap (rad)", self.min_gap, allow_zero=True)
-        if int(self.n_magnets) != self.n_magnets or self.n_magnets < 2:
-            raise ValueError(f"n_magnets must be an integer >= 2, got {self.n_magnets}")
-        if self.thickness[1] > self.envelope.max_thickness + 1e-12:
-            raise ValueError(f"thickness bound {self.thickness[1]} m exceeds the envelope's "
-                             f"{self.envelope.max_thickness} m")
-        if self.iron is None:
+        if self.thickness[1] > self.limits.max_thickness + 1e-12:
+            raise ValueError(f"thickness bound {self.thickness[1]} m exceeds the geometry "
+                             f"limits' {self.limits.max_thickness} m")
+        if self.iron is not None:
+            check_instance("iron", self.iron, (LinearMaterial, BHCurve))
+        else:
             object.__setattr__(self, "iron", load_bh_curve())
 
     @property
@@ -155,6 +155,27 @@ class DesignSpace:
                              "type": "integer" if KINDS[f] == "I" else "real"})
         return rows
 
+    def infeasibility(self, x: np.ndarray) -> str:
+        """Why ``x`` is not a design vector of the space (entries in the units of
+        :data:`UNITS`: thickness in m, the others fractions (-) or integers), naming the
+        first bad entry; ``''`` if it is one."""
+        try:
+            x = np.asarray(x, dtype=float)
+        except (TypeError, ValueError):
+            return f"design vector must be an array of numbers, got {x!r}"
+        if x.shape != (self.size,):
+            return f"design vector must have {self.size} entries, got shape {x.shape}"
+        names = self.names()
+        lo, hi = self.bounds()
+        for i in range(self.size):
+            if not np.isfinite(x[i]):
+                return f"{names[i]} = {x[i]} is not finite"
+            if x[i] < lo[i] - 1e-12 or x[i] > hi[i] + 1e-12:
+                return f"{names[i]} = {x[i]:.6g} outside [{lo[i]:.6g}, {hi[i]:.6g}]"
+            if self.kinds()[i] == "I" and x[i] != round(x[i]):
+                return f"{names[i]} = {x[i]} must be an integer"
+        return ""
+
 
 def _fields(space: DesignSpace, x: np.ndarray) -> dict[str, np.ndarray]:
     """The vector as arrays (2, n_magnets) per field (row 0 rotor, row 1 stator)."""
@@ -162,39 +183,19 @@ def _fields(space: DesignSpace, x: np.ndarray) -> dict[str, np.ndarray]:
     return {f: v[:, :, j] for j, f in enumerate(FIELDS)}
 
 
-def check_vector(space: DesignSpace, x: np.ndarray) -> np.ndarray:
-    """``x`` as a float array (entries in the units of :data:`UNITS`: thickness in m, the
-    others fractions (-) or integers), or :class:`InfeasibleDesign` naming the first bad
-    entry."""
-    check_instance("space", space, DesignSpace)
-    x = np.asarray(x, dtype=float)
-    if x.shape != (space.size,):
-        raise InfeasibleDesign(f"design vector must have {space.size} entries, got "
-                               f"shape {x.shape}")
-    names = space.names()
-    lo, hi = space.bounds()
-    for i in range(space.size):
-        if not np.isfinite(x[i]):
-            raise InfeasibleDesign(f"{names[i]} = {x[i]} is not finite")
-        if x[i] < lo[i] - 1e-12 or x[i] > hi[i] + 1e-12:
-            raise InfeasibleDesign(f"{names[i]} = {x[i]:.6g} outside [{lo[i]:.6g}, "
-                                   f"{hi[i]:.6g}]")
-        if space.kinds()[i] == "I" and x[i] != round(x[i]):
-            raise InfeasibleDesign(f"{names[i]} = {x[i]} must be an integer")
-    return x
-
-
 def to_geometry(space: DesignSpace, x: np.ndarray) -> SpringGeometry:
     """The spring geometry (radii in m, angles in rad) of design vector ``x`` (module
     docstring; thickness in m, coverage and shift as fractions (-) of the pitch).
 
-    Raises :class:`InfeasibleDesign` (with the reason) for a vector out of bounds, for
-    overlapping neighbours, or for neighbours closer than ``space.min_gap``.
+    Raises :class:`InfeasibleDesign` (with the reason) for a vector that is not a design of
+    the space (:meth:`DesignSpace.infeasibility`), for overlapping neighbours, or for
+    neighbours closer than ``space.min_gap``.
     """
-    check_instance("space", space, DesignSpace)
-    x = check_vector(space, x)
-    fv = _fields(space, x)
-    env = space.envelope
+    reason = space.infeasibility(x)
+    if reason:
+        raise InfeasibleDesign(reason)
+    fv = _fields(space, np.asarray(x, dtype=float))
+    env = space.limits
     n, pitch = space.n_magnets, space.pitch
     rings = []
     for k, ring in enumerate(("rotor", "stator")):
@@ -229,14 +230,10 @@ def to_geometry(space: DesignSpace, x: np.ndarray) -> SpringGeometry:
 
 def from_geometry(space: DesignSpace, geometry: SpringGeometry) -> np.ndarray:
     """The design vector of a geometry made by :func:`to_geometry` (its inverse): thickness
-    in m, coverage and shift as fractions (-) of the pitch, polarity 0 or 1."""
-    check_instance("space", space, DesignSpace)
-    check_instance("geometry", geometry, SpringGeometry)
+    in m, coverage and shift as fractions (-) of the pitch, polarity 0 or 1; each ring
+    holds ``space.n_magnets`` magnets."""
     out = []
-    for k, part in enumerate((geometry.rotor, geometry.stator)):
-        if len(part.magnets) != space.n_magnets:
-            raise ValueError(f"ring {k} has {len(part.magnets)} magnets, the space "
-                             f"{space.n_magnets}")
+    for part in (geometry.rotor, geometry.stator):
         for i, m in enumerate(part.magnets):
             pol = round(float(np.mod(m.direction, TWO_PI)) / np.pi) % 2
             shift = np.mod(m.center - space.base - i * space.pitch + np.pi, TWO_PI) - np.pi
@@ -244,17 +241,11 @@ def from_geometry(space: DesignSpace, geometry: SpringGeometry) -> np.ndarray:
     return np.asarray(out)
 
 
-def make_vector(space: DesignSpace, polarity, coverage, thickness, shift) -> np.ndarray:
-    """A design vector from per-field values, each a scalar, a (N,) array for both rings or a
+def make_vector(space: DesignSpace, polarity: np.ndarray | float, coverage: np.ndarray | float,
+                thickness: np.ndarray | float, shift: np.ndarray | float) -> np.ndarray:
+    """A design vector from per-field values (polarity 0 or 1, coverage and shift fractions
+    (-) of the pitch, thickness in m), each a scalar, a (N,) array for both rings or a
     (2, N) array (row 0 rotor, row 1 stator)."""
-    check_instance("space", space, DesignSpace)
-    for name, value in (("polarity", polarity), ("coverage", coverage), ("thickness", thickness),
-                        ("shift", shift)):
-        shape = check_finite(name, value).shape
-        if len(shape) > 2 or any(a not in (1, b) for a, b in
-                                 zip(shape[::-1], (space.n_magnets, 2), strict=False)):
-            raise ValueError(f"{name} must broadcast to (2, {space.n_magnets}) (rotor, stator), "
-                             f"got shape {shape}")
     n = space.n_magnets
     v = np.empty((2, n, 4))
     for j, val in enumerate((polarity, coverage, thickness, shift)):
@@ -264,18 +255,6 @@ def make_vector(space: DesignSpace, polarity, coverage, thickness, shift) -> np.
 
 def magnet_area(geometry: SpringGeometry) -> float:
     """Cross-section of all magnets (m^2)."""
-    check_instance("geometry", geometry, SpringGeometry)
     return float(sum(0.5 * m.arc * (m.r_out**2 - m.r_in**2) for m in geometry.magnets()))
 
 
-__all__ = [
-    "FIELDS",
-    "DesignSpace",
-    "Envelope",
-    "InfeasibleDesign",
-    "check_vector",
-    "from_geometry",
-    "magnet_area",
-    "make_vector",
-    "to_geometry",
-]

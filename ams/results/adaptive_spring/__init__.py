@@ -23,14 +23,6 @@ from ...ocp import OcpConfig, OcpResult
 from ...repro import cache
 from .. import fixed_spring
 
-__all__ = [
-    "AT_LIMIT", "ENVELOPE_AMPLITUDES", "ENVELOPE_RPMS", "ENVELOPE_THETAS",
-    "JOBS", "RPMS",
-    "SWEEP_ROOT", "THETAS", "UNIT_AMPLITUDE", "OperatingSweep", "base_config", "branch_jumps",
-    "envelope_sizing", "ladder_gap", "paper_statements", "reproduce", "rpm_sweep",
-    "scorecard_values", "theta_sweep",
-]
-
 #: Sec. 3.4: 300-600 RPM (we use steps of 25 RPM), theta_init over [0, 2 pi) at 600 RPM.
 RPMS = tuple(float(r) for r in range(300, 601, 25))
 THETAS = tuple(float(t) for t in 2 * np.pi * np.arange(64) / 64)
@@ -150,9 +142,12 @@ def _summarise(x: np.ndarray, none: sweep.Sweep, ams: sweep.Sweep, trajectories:
 def _pair(configs: list[OcpConfig], recompute: bool, progress: bool
           ) -> tuple[sweep.Sweep, sweep.Sweep]:
     none = [c.without_spring() for c in configs]
-    kw = {"jobs": JOBS, "guard": True, "root": SWEEP_ROOT, "recompute": recompute,
-          "progress": progress}
-    return sweep.run(none, **kw), sweep.run(configs, **kw)
+
+    def run(points: list[OcpConfig]) -> sweep.Sweep:
+        return sweep.run(points, jobs=JOBS, guard=True, root=SWEEP_ROOT, recompute=recompute,
+                         progress=progress)
+
+    return run(none), run(configs)
 
 
 def rpm_sweep(recompute: bool = False, progress: bool = False) -> OperatingSweep:

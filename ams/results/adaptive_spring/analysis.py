@@ -8,8 +8,6 @@ import numpy as np
 
 from .. import adaptive_spring as ad
 
-__all__ = ["phase_tracking", "reproduce", "saturated_points", "scorecard_values"]
-
 
 def phase_tracking() -> dict[str, float]:
     """The resultant phase (rad) of the theta_init sweep unwrapped over its period

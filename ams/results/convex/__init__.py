@@ -9,6 +9,7 @@ modules it depends on.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,12 +21,9 @@ from ...core import metrics, stagewise
 from ...drivetrain import linkage
 from ...drivetrain import model as drivetrain
 from ...repro import cache
-from ...springs import models as springs
+from ...springs import kinds as springs
 from ...springs.kinds import AdaptiveSpring, PrototypeSpring, SineSpring, SpringKind
 from .. import fixed_spring
-
-__all__ = ["Level1Row", "SetRow", "TradeOff", "level1_rows", "set_rows", "trade_off",
-           "alternation_result", "scorecard_values", "reproduce"]
 
 MODEL = (drivetrain, linkage, springs, metrics, periodic_ocp, stagewise, feasible_sets,
          fixed_motion)
@@ -78,7 +76,7 @@ def level1_rows(recompute: bool = False) -> list[Level1Row]:
     cases += [("400 RPM, co-design motion", "rms", s4, s4),
               ("600 RPM, no-spring motion", "rms", n6, s6)]
     return [cache.get_or_compute(
-        "convex_level1", lambda c=c: compute(*c),
+        "convex_level1", functools.partial(compute, *c),
         {"label": c[0], "objective": c[1], "motion": c[2].config, "ref": c[3].config},
         Level1Row, code=OCP_CODE, recompute=recompute) for c in cases]
 
@@ -108,10 +106,11 @@ def set_rows(recompute: bool = False) -> list[SetRow]:
         return SetRow(label, r.relaxed_cost, r.nearest_cost, r.cost, r.rms,
                       [float(x) for x in r.design], [float(x) for x in r.design_coefficients])
 
-    cases = [("adaptive, 2 x 10 N m (disk, exact)", AdaptiveSpring(2, 10.0)),
-             ("adaptive, 2 x 2 N m (disk, bound active)", AdaptiveSpring(2, 2.0)),
-             ("prototype, Eq. 13 (Toeplitz hull)", PrototypeSpring())]
-    return [cache.get_or_compute("convex_sets", lambda c=c: compute(*c),
+    cases: list[tuple[str, SpringKind]] = [
+        ("adaptive, 2 x 10 N m (disk, exact)", AdaptiveSpring(2, 10.0)),
+        ("adaptive, 2 x 2 N m (disk, bound active)", AdaptiveSpring(2, 2.0)),
+        ("prototype, Eq. 13 (Toeplitz hull)", PrototypeSpring())]
+    return [cache.get_or_compute("convex_sets", functools.partial(compute, *c),
                                  {"label": c[0], "spec": c[1], "motion": n6.config},
                                  SetRow, code=OCP_CODE, recompute=recompute) for c in cases]
 

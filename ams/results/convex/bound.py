@@ -10,6 +10,7 @@ modules it depends on.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import time
 from dataclasses import dataclass
 
@@ -23,13 +24,9 @@ from ...core import metrics, stagewise
 from ...drivetrain import linkage
 from ...drivetrain import model as drivetrain
 from ...repro import cache
-from ...springs import models as springs
+from ...springs import kinds as springs
 from ...springs.kinds import AdaptiveSpring, NoSpring, PrototypeSpring
 from .. import fixed_spring
-
-__all__ = ["Level2Row", "Refinement", "CostCurve", "TightBound", "instances", "sine_inertia",
-           "level2_rows", "tightened_bound", "refinement", "cost_curve", "table3_cost_split",
-           "periodic_rms", "flat_range", "scorecard_values", "reproduce"]
 
 MODEL = (drivetrain, linkage, springs, metrics, periodic_ocp, stagewise, feasible_sets,
          fixed_motion)
@@ -97,8 +94,8 @@ def _level2(label: str, cfg: PeriodicConfig) -> Level2Row:
     free = path.solve_bound(cfg, sset, surrogate="free")
     recovered = grid.cost
     if sset.size:
-        fixed = dataclasses.replace(cfg, design=tuple(float(x) for x in b.design),
-                                    spring_inertia=cfg.held_inertia())
+        p0, p1 = (float(x) for x in b.design)
+        fixed = dataclasses.replace(cfg, design=(p0, p1), spring_inertia=cfg.held_inertia())
         recovered = periodic_ocp.solve_grid(fixed).cost
     amp, ph = periodic_ocp.resultant(b.design, cfg.spring) if sset.size else (0.0, 0.0)
     return Level2Row(
@@ -114,7 +111,7 @@ def _level2(label: str, cfg: PeriodicConfig) -> Level2Row:
 def level2_rows(recompute: bool = False) -> list[Level2Row]:
     """Every Level-2 instance."""
     return [cache.get_or_compute(
-        "convex_level2", lambda label=label, cfg=cfg: _level2(label, cfg),
+        "convex_level2", functools.partial(_level2, label, cfg),
         {"label": label, "config": cfg}, Level2Row, code=(*MODEL, path), recompute=recompute)
         for label, cfg in instances().items()]
 

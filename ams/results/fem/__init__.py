@@ -22,10 +22,6 @@ from ...fem.solver import prepare, solve
 from ...fem.torque import scale_to_length
 from . import verification as fv
 
-__all__ = ["CROSSCHECK_ANGLES_DEG", "CROSSCHECK_MESH", "Field", "field", "harmonic_ratios",
-           "material_rows", "reproduce", "scorecard_values", "skfem_crosscheck",
-           "slice_torque"]
-
 #: The scikit-fem cross-check of the chapter: linear-iron spring, 4-degree cells.
 CROSSCHECK_MESH = MeshSpec(90, 2e-3, 0.2, 3)
 CROSSCHECK_ANGLES_DEG = (0.0, 36.0)

@@ -26,15 +26,6 @@ from ...fem.solver import prepare
 from ...fem.torque import arkkio, maxwell, torque_curve
 from ...repro import cache
 
-__all__ = [
-    "CONV_DEG", "CURVE_DEG", "FAST", "FIELD_DEG", "FINE", "HARMONIC_CASES",
-    "HARMONIC_MESH", "LEVELS", "MODERATE", "MU_IRON", "Convergence", "ExactComparison",
-    "Harmonics", "Nonlinear", "RadiusStudy", "airlike_42h", "convergence",
-    "exact_cases", "exact_comparison", "harmonic_amplitudes", "harmonics", "nonlinear",
-    "nonlinear_spring", "observed_orders", "radius_study", "reproduce",
-    "scorecard_values", "time_nonlinear",
-]
-
 #: The moderate mesh of the verification targets: 2-degree cells, 0.5 mm radially next to
 #: the gap, 6 layers across the 1 mm gap.
 MODERATE = MeshSpec(n_theta=180, h_r=0.5e-3, grading=0.1, n_gap=6)
@@ -201,7 +192,7 @@ def radius_study() -> RadiusStudy:
     radii = 0.5 * (m.radii[layers] + m.radii[layers + 1])
     return RadiusStudy(
         radii,
-        np.array([arkkio(model, sol, [ell]) for ell in layers]),
+        np.array([arkkio(model, sol, np.array([ell])) for ell in layers]),
         np.array([maxwell(model, sol, r) for r in radii]),
         arkkio(model, sol),
         float(exact_torque(exact_solution(geom), np.array([angle]))[0]),

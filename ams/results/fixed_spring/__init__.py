@@ -18,17 +18,9 @@ from tqdm import tqdm
 from ... import ocp
 from ...core import angles, metrics
 from ...core.params import Setup, default_setup, setup_or_default
-from ...ocp import OcpConfig, OcpResult, SpeedBounds, resimulate
-from ...ocp.resimulate import Resimulation
+from ...ocp import OcpConfig, OcpResult, Resimulation, SpeedBounds, resimulate
 from ...repro import cache
-
-__all__ = [
-    "ANGLE_BOUNDS", "N_JOBS", "RPM_LOW", "RPM_MAIN", "CaseSummary", "EnergyReading",
-    "angle_bounds_pairs", "angle_label", "case_summary", "energy_readings",
-    "main_config", "no_spring", "paper_phase", "phase_conventions", "reproduce",
-    "resimulation", "rpm400", "scorecard_values", "sensitivity", "sensitivity_cases",
-    "cached_solve", "summarise", "table3",
-]
+from ...springs.kinds import SineSpring
 
 #: The paper's operating points (Sec. 3.3-3.4).
 RPM_MAIN = 600.0
@@ -74,11 +66,12 @@ def rpm400(recompute: bool = False) -> tuple[OcpResult, OcpResult, OcpResult]:
 
 
 def resimulation(result: OcpResult, recompute: bool = False) -> Resimulation:
-    """Cached re-simulation of an OCP result with scipy (see :mod:`ams.ocp.resimulate`)."""
+    """Cached re-simulation of an OCP result with scipy (see :mod:`ams.ocp.resimulation`)."""
     return cache.get_or_compute(
-        "fixed_spring_resim", lambda: resimulate.resimulate(result),
+        "fixed_spring_resim", lambda: resimulate(result),
         {"config": result.config, "design": result.design,
-         "torque_sha256": hashlib.sha256(np.ascontiguousarray(result.torque)).hexdigest()},
+         "torque_sha256": hashlib.sha256(np.ascontiguousarray(result.torque).tobytes()
+                                         ).hexdigest()},
         Resimulation, recompute=recompute)
 
 
@@ -131,6 +124,9 @@ def _scaled_setup(load_damping: float = 1.0, crank_damping: float = 1.0) -> Setu
 def sensitivity_cases() -> list[tuple[str, str, OcpConfig, Setup]]:
     """(label, group, spring OCP, setup) of every reading in the sensitivity table."""
     base = main_config()
+    if not isinstance(base.spring, SineSpring):
+        raise TypeError(f"the sensitivity cases vary a sine spring, not {base.spring!r}")
+    sine = base.spring
     s0 = default_setup()
     cases = [("default: ramp half a period, lower bound 0 in ramps", "default", base, s0)]
     for ramp, lower in (("period", "tube"), ("angle", "zero"), ("angle", "tube")):
@@ -153,7 +149,7 @@ def sensitivity_cases() -> list[tuple[str, str, OcpConfig, Setup]]:
         cases.append((f"alpha = {alpha:g} s^2", "alpha",
                       dataclasses.replace(base, alpha=alpha), s0))
     for reading in ("2A/n", "2nA"):
-        spec = dataclasses.replace(base.spring, energy_reading=reading)
+        spec = dataclasses.replace(sine, energy_reading=reading)
         cases.append((f"E_magnet = {reading}", "E_magnet reading",
                       dataclasses.replace(base, spring=spec), s0))
     low = main_config(RPM_LOW)
@@ -212,7 +208,8 @@ def sensitivity(recompute: bool = False, progress: bool = False) -> list[CaseSum
     """The sensitivity table: every case of :func:`sensitivity_cases`."""
     cases = sensitivity_cases()
     it = tqdm(cases, desc="sensitivity") if progress else cases
-    return [case_summary(*c, recompute=recompute) for c in it]
+    return [case_summary(label, group, config, setup, recompute=recompute)
+            for label, group, config, setup in it]
 
 
 @dataclass(frozen=True)

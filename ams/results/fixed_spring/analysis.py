@@ -21,18 +21,11 @@ from ... import ocp
 from ...core import metrics
 from ...core.params import default_setup
 from ...ocp import OcpConfig, OcpResult, SpeedBounds
+from ...ocp.bounds import speed_bounds
 from ...repro.scorecard import paper_value, references, status
+from ...springs.kinds import SineSpring, SpringKind
 from .. import fixed_spring as fs
 from . import CaseSummary
-
-__all__ = [
-    "CASE_IDS", "DEFAULT", "TABLE3_ROWS", "Table3Fit", "angle_bounds_curves", "bounds_fit",
-    "bounds_discussion", "case_phase", "cases", "cycle_time", "differences",
-    "energy_discussion", "label", "multistart_summary", "phase_summary", "reproduce",
-    "reproduces", "resimulation_rows", "rpm400_rows", "scorecard_values",
-    "sensitivity_discussion", "spring_summary", "table3_fit", "table3_rows",
-    "time_bounds_curves",
-]
 
 #: Case ids of :func:`ams.results.fixed_spring.sensitivity_cases`, in its order.
 CASE_IDS = (
@@ -63,11 +56,18 @@ def cases(recompute: bool = False) -> dict[str, CaseSummary]:
     return dict(zip(CASE_IDS, summaries, strict=True))
 
 
+def _sine(spring: SpringKind) -> SineSpring:
+    """``spring``, checked to be the sine spring every sensitivity case varies."""
+    if not isinstance(spring, SineSpring):
+        raise TypeError(f"the sensitivity cases have a sine spring, not {spring!r}")
+    return spring
+
+
 def case_phase(case_id: str) -> float:
     """Phase of a sensitivity case in the convention compared with the paper (rad):
     ``phi_e = -n phi`` (see :func:`ams.results.fixed_spring.paper_phase`)."""
     config = fs.sensitivity_cases()[CASE_IDS.index(case_id)][2]
-    return -config.spring.order * cases()[case_id].phase
+    return -_sine(config.spring).order * cases()[case_id].phase
 
 
 def cycle_time(config: OcpConfig) -> float:
@@ -84,7 +84,7 @@ def time_bounds_curves() -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray, 
     for ramp, lower in (("period", "zero"), ("period", "tube"), ("angle", "zero"),
                         ("angle", "tube")):
         c = dataclasses.replace(cfg, bounds=SpeedBounds(ramp, lower))
-        lb, ub = ocp.speed_bounds(c)
+        lb, ub = speed_bounds(c)
         out[ramp, lower] = (np.arange(c.n + 1) * c.sample_time, lb, ub)
     return out
 
@@ -93,7 +93,7 @@ def angle_bounds_curves(theta: np.ndarray) -> dict[tuple[str, str], tuple[np.nda
                                                                           np.ndarray]]:
     """The crank-angle speed-bound readings at crank angles ``theta`` (rad): (ramp,
     lower) -> lower and upper bound (rad/s)."""
-    return {key: ocp.speed_bounds(ocp.config_from_dict(pair[1].config), theta)
+    return {key: speed_bounds(ocp.config_from_dict(pair[1].config), theta)
             for key, pair in fs.angle_bounds_pairs().items()}
 
 
@@ -279,7 +279,7 @@ def sensitivity_discussion() -> dict:
         "alpha_peak_spread": float(np.ptp([c.peak_reduction for c in small_alpha + [d]])),
         "alpha": fs.main_config().alpha,
         "reading_a_gap": max(abs(c.amplitude / d.amplitude - 1) for c in group["reading."]) * 100,
-        "reading": fs.main_config().spring.energy_reading,
+        "reading": _sine(fs.main_config().spring).energy_reading,
         "n400": fs.main_config(fs.RPM_LOW).n,
     }
 

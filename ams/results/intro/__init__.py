@@ -2,4 +2,3 @@
 (:mod:`~ams.results.intro.table1`) and the OCP settings of Sec. 3.3
 (:mod:`~ams.results.intro.ocp_settings`)."""
 
-__all__: list[str] = []

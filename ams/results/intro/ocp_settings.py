@@ -6,10 +6,6 @@ from __future__ import annotations
 from ...ocp import OcpConfig
 from ...springs.kinds import AdaptiveSpring
 
-__all__ = [
-    "ocp_inputs", "reproduce", "scorecard_values",
-]
-
 
 def ocp_inputs() -> dict[str, float]:
     """Default OCP settings of :class:`ams.ocp.OcpConfig` (and the adaptive spring's unit

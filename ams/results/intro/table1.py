@@ -7,10 +7,6 @@ from operator import attrgetter
 
 from ...core.params import default_setup
 
-__all__ = [
-    "TABLE1", "reproduce", "scorecard_values", "table1",
-]
-
 #: Scorecard row id -> attribute path in :class:`ams.core.params.Setup`.
 TABLE1 = {
     "table1.motor_peak_torque": "motor.peak_torque",

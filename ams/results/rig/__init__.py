@@ -18,19 +18,14 @@ from ...core import metrics, stagewise
 from ...core.params import default_setup
 from ...drivetrain import linkage, sim
 from ...drivetrain import model as drivetrain
-from ...ocp import OcpResult
+from ...ocp import OcpConfig, OcpResult
 from ...repro import cache
 from ...rig import controller, cycle, encoder, experiment, model_link, plant, preset, run
 from ...rig.controller import design_gains
 from ...rig.experiment import CASES, EXPERIMENT_RPMS
 from ...rig.plant import ALL_MISMATCHES, MISMATCH_NAMES, NO_MISMATCHES, Mismatches
 from ...rig.run import DEFAULT_BANDWIDTH, NOMINAL_INERTIA, RigSettings
-from ...springs import models as springs
-
-__all__ = ["CODE", "ExperimentStudy", "Reproduction", "RigTrace", "SensitivityTable",
-           "TRACE_RPMS", "breakeven", "case_reductions", "ocp_pair", "preset_manoeuvre",
-           "ranges", "reproduce", "reproduction", "rig_settings", "scorecard_values",
-           "sensitivity", "sensitivity_rows", "sensitivity_settings", "study", "trace"]
+from ...springs import kinds as springs
 
 #: The OCPs are keyed by their full settings (``OcpConfig``) and the model's code.
 OCP_CODE = (ocp, drivetrain, linkage, springs, metrics, stagewise)
@@ -49,8 +44,11 @@ def ocp_pair(rpm: float, recompute: bool = False) -> tuple[OcpResult, OcpResult]
     out = []
     for cfg in (model_link.experiment_ocp_config(rpm, model_link.MINIMAL_SETTING),
                 model_link.experiment_ocp_config(rpm)):
+        def solve(c: OcpConfig = cfg) -> OcpResult:
+            return ocp.solve(c, s, n_jobs=N_JOBS)
+
         out.append(cache.get_or_compute(
-            "rig_ocp", lambda c=cfg: ocp.solve(c, s, n_jobs=N_JOBS), {"config": cfg, "setup": s},
+            "rig_ocp", solve, {"config": cfg, "setup": s},
             OcpResult, code=OCP_CODE, recompute=recompute))
     return out[0], out[1]
 

@@ -15,9 +15,6 @@ from ...rig.plant import ALL_MISMATCHES
 from ...rig.run import RigSettings
 from . import CODE, TRACE_RPMS, ocp_pair, rig_settings
 
-__all__ = ["IlcStudy", "gap_closed", "ilc_inputs", "ilc_study", "reproduce",
-           "scorecard_values"]
-
 
 @dataclass
 class IlcStudy:

@@ -46,9 +46,9 @@ def test_parameter_map_round_trips(wanted, start):
     np.testing.assert_allclose(dsp.from_geometry(space, geom), x, atol=1e-12)
     # the magnets sit on their back irons and inside their rings
     for m in geom.rotor.magnets:
-        assert m.r_in == space.envelope.rotor_iron_r and m.r_out <= geom.rotor.r_out
+        assert m.r_in == space.limits.rotor_iron_r and m.r_out <= geom.rotor.r_out
     for m in geom.stator.magnets:
-        assert m.r_out == space.envelope.stator_iron_r and m.r_in >= geom.stator.r_in
+        assert m.r_out == space.limits.stator_iron_r and m.r_in >= geom.stator.r_in
 
 
 def test_infeasible_vectors_are_rejected_with_a_reason(wanted):
@@ -56,7 +56,7 @@ def test_infeasible_vectors_are_rejected_with_a_reason(wanted):
     x = dc.symmetric_start(space)
     cases = []
     bad = x.copy()
-    bad[2] = 9e-3  # rotor.thickness[0] beyond the envelope's 6 mm
+    bad[2] = 9e-3  # rotor.thickness[0] beyond the geometry limits' 6 mm
     cases.append((bad, r"rotor.thickness\[0\] = 0.009 outside"))
     bad = x.copy()
     bad[1::4] = 0.95

@@ -48,11 +48,3 @@ def test_script_draws_labels_and_sweeps(design):
         assert call in text
     assert len(re.findall(r"^\s*for .* do$", text, re.M)) == len(
         re.findall(r"^\s*end$", text, re.M)) == 1
-
-
-def test_bad_input_raises(design):
-    _, geom = design
-    with pytest.raises(ValueError, match="depth"):
-        femm_script(geom, -1.0, dc.angles())
-    with pytest.raises(ValueError, match="increasing"):
-        femm_script(geom, 0.01, np.array([0.2, 0.1]))

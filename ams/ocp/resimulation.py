@@ -22,16 +22,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..core.checks import check_instance, check_number
 from ..core.params import Setup, setup_or_default
 from ..drivetrain import model as drivetrain
-from . import OcpResult, config_from_dict
-
-__all__ = [
-    "Resimulation", "resimulate",
-]
+from .problem import OcpResult, config_from_dict
 
 
 @dataclass
@@ -55,9 +50,11 @@ def resimulate(result: OcpResult, setup: Setup | None = None, rtol: float = 1e-1
     the one-interval runs with ``solve_ivp`` (DOP853, tolerances ``rtol``, ``atol``),
     the open-loop run from rest with :func:`ams.drivetrain.sim.simulate` (RK4, ``substeps`` per
     sample); see module doc."""
+    from scipy.integrate import solve_ivp  # 0.6 s to import: only when re-simulating
+
     check_instance("result", result, OcpResult)
-    check_number("rtol", rtol, at_most=1.0)
-    check_number("atol", atol, at_most=1.0)
+    for name, value in (("rtol", rtol), ("atol", atol)):
+        check_number(name, value, at_most=1.0)
     s = setup_or_default(setup)
     cfg = config_from_dict(result.config)
     dconf = cfg.drivetrain()
