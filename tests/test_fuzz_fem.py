@@ -82,7 +82,7 @@ def _fields(obj: Any) -> dict[str, Any]:
 
 def _search_args(**extra: Any) -> dict[str, Any]:
     return {"space": space(), "wanted": WANTED, "x0": design_cost.smart_start(space(), WANTED),
-            "max_evals": 2, "max_seconds": 60.0, "log": False, "fresh": False, "spec": COARSE,
+            "max_evals": 2, "max_seconds": 5.0, "log": False, "fresh": False, "spec": COARSE,
             "tol": 1e-4, **extra}
 
 

@@ -241,8 +241,9 @@ TIMING_KEYS = frozenset({"created", "sha256", "npz_sha256", "wall", "cpu", "solv
 
 
 def is_timing_key(key: str) -> bool:
-    """True for the name of a measured time (see :data:`TIMING_KEYS`, or ``*_seconds``)."""
-    return key in TIMING_KEYS or key.endswith("_seconds")
+    """True for the name of a measured time: :data:`TIMING_KEYS`, ``*_seconds``, and IPOPT's
+    wall-clock and process times (``t_wall_*``, ``t_proc_*``)."""
+    return key in TIMING_KEYS or key.endswith("_seconds") or key.startswith(("t_wall_", "t_proc_"))
 
 
 def _without_timings(obj: Any) -> Any:

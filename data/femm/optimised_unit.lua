@@ -1,4 +1,4 @@
--- FEMM 4.2 script written by ams.fem.femm_lua: a radial-flux magnetic spring
+-- FEMM 4.2 script written by ams.fem.design.femm_lua: a radial-flux magnetic spring
 newdocument(0)
 mi_probdef(0, "millimeters", "planar", 1e-8, 11.603559, 30)
 mi_getmaterial("Air")

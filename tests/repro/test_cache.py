@@ -288,3 +288,44 @@ def test_docstrings_comments_and_formatting_move_no_key(tmp_path):
     moved = {m for m in modules if now[m] != original[m]}
     assert moved == {m for m in modules if "ams/core/params.py" in json.loads(original[m])}
     assert moved
+
+
+@dataclasses.dataclass
+class Timed:
+    x: np.ndarray
+    seconds: np.ndarray
+    stats: dict
+
+
+def test_a_recomputed_entry_with_the_same_numbers_keeps_its_files(tmp_path):
+    """Only measured times differ: the stored files stay as they are (timings included);
+    a changed number rewrites them."""
+    def compute(wall: float, x0: float = 0.0):
+        return lambda: Timed(x=np.array([x0, np.nan, 2.0]), seconds=np.array([wall]),
+                             stats={"wall": wall, "solve_time": wall, "t_wall_nlp_f": wall,
+                                    "iterations": 7, "build_seconds": wall})
+
+    cache.get_or_compute("t", compute(1.0), {"a": 1}, Timed, root=tmp_path)
+    (npz,) = (tmp_path / "t").glob("*.npz")
+    before = (npz.read_bytes(), npz.with_suffix(".json").read_bytes())
+    again = cache.get_or_compute("t", compute(9.0), {"a": 1}, Timed, root=tmp_path,
+                                 recompute=True)
+    assert again.stats["wall"] == 9.0  # the caller gets what it computed
+    assert (npz.read_bytes(), npz.with_suffix(".json").read_bytes()) == before
+    assert cache.get_or_compute("t", compute(5.0), {"a": 1}, Timed,
+                                root=tmp_path).stats["wall"] == 1.0
+    cache.get_or_compute("t", compute(9.0, x0=1e-300), {"a": 1}, Timed, root=tmp_path,
+                         recompute=True)
+    assert npz.read_bytes() != before[0]
+
+
+def test_incremental_mode_loads_what_is_valid(tmp_path):
+    calls: list = []
+    cache.get_or_compute("i", make(calls), {"a": 1}, Result, root=tmp_path)
+    with cache.incremental():
+        cache.get_or_compute("i", make(calls), {"a": 1}, Result, root=tmp_path, recompute=True)
+        assert len(calls) == 1  # valid: loaded although recompute was asked for
+        cache.get_or_compute("i", make(calls), {"a": 2}, Result, root=tmp_path, recompute=True)
+        assert len(calls) == 2  # missing: computed
+    cache.get_or_compute("i", make(calls), {"a": 1}, Result, root=tmp_path, recompute=True)
+    assert len(calls) == 3
