@@ -74,11 +74,13 @@ book: $(STAMP) $(MATHJAX) notebooks
 check-stale: $(STAMP) $(MATHJAX)
 	.ci/book_staleness
 
-# The tests: those that need no committed result first (fast feedback), then the rest.
+# The tests, on two workers (pytest-xdist): those that need no committed result first
+# (fast feedback), then the rest.
+TEST_WORKERS ?= 2
 test: $(STAMP)
 	$(PY) -m ruff check ams tests bench
-	$(PY) -m pytest -m "not results"
-	$(PY) -m pytest -m results
+	$(PY) -m pytest -n $(TEST_WORKERS) -m "not results"
+	$(PY) -m pytest -n $(TEST_WORKERS) -m results
 
 # Style, the import layers of pyproject.toml ([tool.importlinter]) and the types.
 lint: $(STAMP)

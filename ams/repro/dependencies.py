@@ -45,6 +45,13 @@ EXCLUDED = frozenset({"ams.repro.cache", "ams.repro.dependencies"})
 def module_file(name: str, package_dir: Path = PACKAGE) -> Path | None:
     """The source file of the ``ams`` module ``name`` under ``package_dir`` (a copy of
     the package may live elsewhere), or None if ``name`` is not one of its modules."""
+    return _module_file(name, package_dir)
+
+
+@lru_cache(maxsize=4096)
+def _module_file(name: str, package_dir: Path) -> Path | None:
+    """:func:`module_file`, remembered while the package's set of files is the same
+    (:func:`dependencies` forgets it when a file appears or goes)."""
     parts = name.split(".")
     if parts[0] != package_dir.name:
         return None
@@ -130,6 +137,7 @@ def _code_tree(source: str) -> ast.Module:
     return tree
 
 
+@lru_cache(maxsize=1024)
 def meaning(source: str) -> str:
     """The meaning of a Python source text, as text: its syntax tree without docstrings.
     Comments, formatting and docstrings do not change it; a change of what the code does
@@ -137,6 +145,13 @@ def meaning(source: str) -> str:
     return ast.dump(_code_tree(source), annotate_fields=False)
 
 
+@lru_cache(maxsize=1024)
+def _code_hash(source: str) -> str:
+    """SHA-256 of the :func:`meaning` of a source text."""
+    return _sha(meaning(source).encode())
+
+
+@lru_cache(maxsize=1024)
 def _strings(source: str) -> str:
     """Every string constant of the code of a source text (docstrings left out), joined:
     where a module names the data files it reads."""
@@ -181,6 +196,10 @@ def _label(path: Path, package_dir: Path) -> str:
 _MEMO: dict[tuple, tuple[tuple, dict[str, str]]] = {}
 
 
+#: The set of files of each package directory when :func:`_module_file` last answered.
+_FILES: dict[Path, frozenset[str]] = {}
+
+
 def _tree_state(roots: tuple, package_dir: Path, data_dir: Path) -> tuple:
     """(path, mtime, size) of every file a dependency search may read: the package's
     sources, the model-input data and any file root."""
@@ -200,6 +219,10 @@ def dependencies(roots: Iterable[str | ModuleType | Path], package_dir: Path = P
     key = (tuple(r if isinstance(r, str | Path) else r.__name__ for r in roots),
            package_dir, data_dir)
     state = _tree_state(roots, package_dir, data_dir)
+    files = frozenset(entry[0] for entry in state)
+    if _FILES.get(package_dir) != files:
+        _module_file.cache_clear()
+        _FILES[package_dir] = files
     hit = _MEMO.get(key)
     if hit is not None and hit[0] == state:
         return dict(hit[1])
@@ -221,7 +244,7 @@ def _search(roots: tuple, package_dir: Path, data_dir: Path) -> dict[str, str]:
             path = module_file(mod, package_dir)
             assert path is not None
             sources[mod] = path.read_text()
-            hashes[_label(path, package_dir)] = _sha(meaning(sources[mod]).encode())
+            hashes[_label(path, package_dir)] = _code_hash(sources[mod])
         if deep:
             followed.add(mod)
             queue.append((mod, sources[mod]))
@@ -230,7 +253,7 @@ def _search(roots: tuple, package_dir: Path, data_dir: Path) -> dict[str, str]:
         name, label, source = _root_source(root, package_dir)
         if name in EXCLUDED:
             continue
-        hashes[label] = _sha(meaning(source).encode())
+        hashes[label] = _code_hash(source)
         sources[name] = source
         followed.add(name)
         queue.append((name, source))
