@@ -234,15 +234,16 @@ def save(result: Any, name: str, key: str, inputs: Mapping, root: Path = RESULTS
     _write(json_path, json.dumps(meta, indent=1).encode())
 
 
-#: Keys of measured wall-clock times (and the write time) in a stored result: they differ
-#: from run to run, so a recomputed entry that differs only in them is not rewritten.
+#: Keys of what a run measures rather than computes (wall-clock and process times, peak
+#: memory, a note of when and where, the write time): they differ from run to run, so a
+#: recomputed entry that differs only in them is not rewritten.
 TIMING_KEYS = frozenset({"created", "sha256", "npz_sha256", "wall", "cpu", "solve_time",
-                         "nlp_time", "build_time", "seconds"})
+                         "nlp_time", "build_time", "seconds", "peak_mb", "machine_note"})
 
 
 def is_timing_key(key: str) -> bool:
-    """True for the name of a measured time: :data:`TIMING_KEYS`, ``*_seconds``, and IPOPT's
-    wall-clock and process times (``t_wall_*``, ``t_proc_*``)."""
+    """True for the name of a measurement of the run: :data:`TIMING_KEYS`, ``*_seconds``,
+    and IPOPT's wall-clock and process times (``t_wall_*``, ``t_proc_*``)."""
     return key in TIMING_KEYS or key.endswith("_seconds") or key.startswith(("t_wall_", "t_proc_"))
 
 
