@@ -4,13 +4,15 @@ Reliable Industrial Variable Stiffness Actuation", Actuators 2023, 12(5), 191.
 SI units throughout; angles in radians. The names a user starts from are
 re-exported here; each lives in the module named after its concept of the paper:
 
-* Table 1 parameters: :func:`default_setup`, :func:`load_setup`, :class:`Setup`;
-* spring kinds (Eq. 1, 4, 13): :class:`NoSpring`, :class:`SineSpring`,
-  :class:`AdaptiveSpring`, :class:`PrototypeSpring`, :class:`FourierSeriesSpring`;
-* Fourier units of a wanted torque (Sec. 2.1): :func:`decompose`;
-* the drivetrain (Eq. 5) and its simulator: :class:`DrivetrainConfig`, :func:`simulate`;
-* the co-design OCP (Eq. 7-9): :class:`OcpConfig`, :class:`SpeedBounds`,
-  :func:`solve`, :class:`OcpResult`;
+* Table 1 parameters: :func:`~ams.core.default_setup`, :func:`~ams.core.load_setup`,
+  :class:`~ams.core.Setup`;
+* spring kinds (Eq. 1, 4, 13): :class:`.NoSpring`, :class:`.SineSpring`,
+  :class:`.AdaptiveSpring`, :class:`.PrototypeSpring`, :class:`.FourierSeriesSpring`;
+* Fourier units of a wanted torque (Sec. 2.1): :func:`.decompose`;
+* the drivetrain (Eq. 5) and its simulator: :class:`.DrivetrainConfig`,
+  :func:`~ams.drivetrain.simulate`;
+* the co-design OCP (Eq. 7-9): :class:`.OcpConfig`, :class:`.SpeedBounds`,
+  :func:`~ams.ocp.solve`, :class:`.OcpResult`;
 * paper vs ours: :func:`ams.repro.scorecard.scorecard` (also ``python -m ams scorecard``).
 """
 

@@ -38,8 +38,19 @@ this book reads: the results modules that compute and cache its numbers.
 """
 
 
-def _block(module: str) -> str:
-    return f"```{{eval-rst}}\n.. automodule:: {module}\n   :members:\n```\n"
+def _block(module: str, exclude: list[str] | None = None) -> str:
+    extra = f"\n   :exclude-members: {', '.join(exclude)}" if exclude else ""
+    return f"```{{eval-rst}}\n.. automodule:: {module}\n   :members:{extra}\n```\n"
+
+
+def _on_face(face: str, module: str) -> list[str]:
+    """Names defined in ``module`` that its face re-exports (documented there, once)."""
+    import importlib
+
+    names = getattr(importlib.import_module(face), "__all__", [])
+    defined = vars(importlib.import_module(module))
+    return sorted(n for n in names if n in defined
+                  and getattr(defined[n], "__module__", None) == module)
 
 
 def _modules() -> list[str]:
@@ -60,12 +71,15 @@ def chapter() -> str:
     faces = {f for _, f in FACES}
     parts = [INTRO]
     for heading, face in FACES:
-        parts.append(f"## {heading}\n\n{_block(face)}")
+        # the top face re-exports names of the sub-package faces: documented there
+        block = _block(face) if face != "ams" else _block(face).replace("\n   :members:", "")
+        parts.append(f"## {heading}\n\n{block}")
         behind = _behind(face, modules, faces)
         if behind:
-            parts.append("Behind the face:\n\n" + "\n".join(_block(m) for m in behind))
+            parts.append("Behind the face:\n\n" + "\n".join(
+                _block(m, _on_face(face, m)) for m in behind))
     parts.append("## What each chapter reads\n\n" + "\n".join(
-        _block(m) for m in modules if m.startswith("ams.results.")))
+        _block(m) for m in modules if m.startswith("ams.results")))
     return "\n".join(parts)
 
 

@@ -3,7 +3,7 @@ co-design OCP over speed, initial crank angle and spring kind, warm-started alon
 chains, and the sizing of one adaptive spring for a whole operating envelope.
 
 The face holds what a user calls, each checking its arguments: :func:`run` (a sweep
-of operating points, which :func:`ams.adaptive.sweep.grid` builds; its :class:`Sweep`
+of operating points, which :func:`ams.adaptive.grid.grid` builds; its :class:`Sweep`
 and :class:`SweepTable`), :func:`adaptive_spring`, :func:`size_amplitude` (its
 :class:`EnvelopeSizing`) and :func:`knee`; and the command line ``python -m ams sweep``.
 The modules behind them trust checked inputs:

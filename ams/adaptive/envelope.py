@@ -9,7 +9,7 @@ problem is one dimensional and cheap to tabulate, each inner problem is exactly 
 paper's OCP, and a point that fails stays a failed point instead of blocking a
 coupled NLP of all points (one multi-scenario NLP over every point's horizon).
 
-Each point climbs the ladder of candidate amplitudes (:func:`climb`): at the
+Each point climbs the ladder of candidate amplitudes (:func:`.climb`): at the
 smallest A its multistart's starts are solved one by one (``ams.ocp.solve_starts``);
 at each next A every start's solution is carried on with its unit angles, and the
 best solution so far with the unit angles turned so that the larger units give the
@@ -22,7 +22,7 @@ one; it can miss an optimum that only a cold start finds, and
 two compare on the chapter's envelope is a result,
 :func:`ams.results.adaptive_spring.ladder_gap`).
 Each point's ladder is one joblib task, cached under ``envelope_ladder``; the points
-without spring go through :func:`ams.adaptive.sweep.run`.
+without spring go through :func:`~ams.adaptive.run`.
 
 Figures of the envelope for each A: the weighted mean and the worst-case RMS motor
 torque (N m), the worst ratio to the point's no-spring RMS, whether every point is
@@ -106,7 +106,7 @@ class EnvelopeSizing:
     solves: int
 
 
-#: How :func:`climb` finds each point's solution at each amplitude after the first.
+#: How :func:`.climb` finds each point's solution at each amplitude after the first.
 METHODS = ("ladder", "multistart")
 
 
@@ -132,7 +132,7 @@ def carry_over(point: OcpConfig, kind: AdaptiveSpring, prev: OcpResult,
 
 @dataclass
 class AmplitudeLadder:
-    """One point up the ladder of unit amplitudes (see :func:`climb`), per amplitude
+    """One point up the ladder of unit amplitudes (see :func:`.climb`), per amplitude
     (K,): ``rms`` (N m) and ``cost`` of the best solution (NaN where every solve
     failed), ``design`` (K, 2) its unit angles (rad), ``alive`` the paths (one per
     start of the multistart) that solved, ``restarts`` the paths restarted cold,
@@ -215,8 +215,8 @@ def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
     """Tabulate the envelope's figures (see :class:`EnvelopeSizing`) over the candidate
     unit amplitudes (N m). ``points``: the operating points (their spring is replaced);
     ``weights``: of the points in the mean (default equal). Each point climbs the
-    ladder of amplitudes (:func:`climb` with ``method``, one joblib task per point,
-    ``jobs`` at once) and is solved without spring (:func:`ams.adaptive.sweep.run`); both are
+    ladder of amplitudes (:func:`.climb` with ``method``, one joblib task per point,
+    ``jobs`` at once) and is solved without spring (:func:`~ams.adaptive.run`); both are
     cached under ``root`` (``recompute``: solve again)."""
     check_sequence("points", points, OcpConfig)
     amps = check_vector("amplitudes (N m)", amplitudes, min_size=2)

@@ -1,7 +1,7 @@
 """One operating point of a sweep: its cached records (solved or failed, and the
 guard's re-solves), solving it from a neighbour's solution, and the cache store.
 
-A point is cached through :func:`ams.repro.cache.get_or_compute` under ``sweep_point``
+A point is cached through :func:`~ams.repro.get_or_compute` under ``sweep_point``
 (a failed point under ``sweep_point_failed``), keyed by its
 :class:`~ams.ocp.OcpConfig`, the :class:`~ams.core.params.Setup` and the source of the
 model code (:data:`MODEL_CODE`); a guard re-solve under ``sweep_guard`` (its

@@ -2,11 +2,12 @@
 fixed design or not): cached per point, warm-started along chains, parallel
 through joblib (so a Dask cluster runs it unchanged), guarded against local optima.
 
-:func:`run` takes any sequence of :class:`~ams.ocp.OcpConfig` (:func:`grid` builds
+:func:`~ams.adaptive.run` takes any sequence of :class:`~ams.ocp.OcpConfig`
+(:func:`.grid.grid` builds
 the usual ones) and returns a :class:`Sweep`: the summary table
 (:class:`~ams.adaptive.table.SweepTable`) and the per-point results.
 
-* **Cache.** Each point is cached through :func:`ams.repro.cache.get_or_compute` under
+* **Cache.** Each point is cached through :func:`~ams.repro.get_or_compute` under
   ``sweep_point`` (a failed point under ``sweep_point_failed``), keyed by its
   configuration, the setup and the source of the model code and of the sweep's
   point solver and chains (:mod:`ams.adaptive.points`, :mod:`ams.adaptive.grid`); a re-run

@@ -75,7 +75,7 @@ class SweepTable:
 
     @classmethod
     def from_rows(cls, rows: list[dict]) -> SweepTable:
-        """Build the table from one dict per point (keys: :data:`COLUMNS`)."""
+        """Build the table from one dict per point (keys: :data:`.COLUMNS`)."""
         width = max((len(r["design"]) for r in rows), default=0)
         design = np.full((len(rows), width), np.nan)
         for k, r in enumerate(rows):
@@ -144,7 +144,7 @@ class SweepTable:
 
     def solution_equal(self, other: SweepTable, rtol: float = 0.0) -> bool:
         """True if both tables hold the same points and solutions (every column except
-        :data:`RUN_COLUMNS`), numbers equal within ``rtol`` (NaN equals NaN)."""
+        :data:`.RUN_COLUMNS`), numbers equal within ``rtol`` (NaN equals NaN)."""
         if len(self) != len(other):
             return False
         for name in COLUMNS:

@@ -7,12 +7,12 @@ path-coordinate relaxation (:mod:`.path`); and the alternation of Level 1 with t
 The face holds what a user calls, each checking its arguments: the settings
 (:class:`~.fixed_motion.Motion`, :class:`~.feasible_sets.SpringSet`,
 :class:`~.periodic.PeriodicConfig`, checked once when made) and
-:func:`~.fixed_motion.constant_speed_motion`, :func:`~.fixed_motion.motion_of`,
-:func:`~.feasible_sets.spring_set`; :func:`~.fixed_motion.size_spring`
-(:class:`~.fixed_motion.SizingResult`); :func:`~.periodic.solve_grid`,
-:func:`~.periodic.solve_time_domain` (:class:`~.periodic.PeriodicResult`);
-:func:`~.path.solve_bound` (:class:`~.path.PathBound`) and :func:`~.path.tighten`;
-:func:`~.alternation.alternate` (:class:`~.alternation.AlternationResult`); and the
+:func:`constant_speed_motion`, :func:`motion_of`,
+:func:`spring_set`; :func:`size_spring`
+(:class:`~.fixed_motion.SizingResult`); :func:`solve_grid`,
+:func:`solve_time_domain` (:class:`~.periodic.PeriodicResult`);
+:func:`solve_bound` (:class:`~.path.PathBound`) and :func:`tighten`;
+:func:`alternate` (:class:`~.alternation.AlternationResult`); and the
 errors (:class:`~.fixed_motion.ConvexSolveError`, :class:`~.periodic.PeriodicSolveError`).
 The modules behind them trust checked inputs. Names are imported on first use, so
 that importing one module imports none of its siblings.

@@ -19,12 +19,12 @@ theta)`` (N m, theta the spring angle in rad); a unit ``A sin(n (theta + phi))``
   theorem is the set of trigonometric moments ``(m1, m2)`` whose Hermitian Toeplitz
   matrix ``[[1, m1, m2], [m1*, 1, m1], [m2*, m1*, 1]]`` is positive semidefinite. The
   hull is exact (a semidefinite cone); its interior points are not springs, so a
-  relaxed optimum is mapped back by :func:`recover` to the nearest unit phases.
+  relaxed optimum is mapped back by :func:`.recover` to the nearest unit phases.
 
-A set carries the spring kind whose design :func:`recover` returns (None: the
-coefficients themselves), and dispatches on that kind's class; :func:`spring_set` builds
+A set carries the spring kind whose design :func:`.recover` returns (None: the
+coefficients themselves), and dispatches on that kind's class; :func:`.spring_set` builds
 the set of a kind. The sets check their fields when built; :func:`constraints` and
-:func:`recover` take them (and the solver's coefficients) as given.
+:func:`.recover` take them (and the solver's coefficients) as given.
 """
 
 from __future__ import annotations
@@ -68,7 +68,7 @@ class SpringSet:
     ``amplitudes`` in N m, None for unbounded, and a magnet-energy ``budget`` in J
     if ``budget`` is True: its value is set at solve time) or "toeplitz" (the hull
     of Eq. 13, orders 2 and 4, unit amplitudes ``amplitudes``). ``spring`` is the
-    spring kind whose design :func:`recover` returns (None: the coefficients c)."""
+    spring kind whose design :func:`.recover` returns (None: the coefficients c)."""
 
     kind: str
     orders: tuple[int, ...]
@@ -167,7 +167,7 @@ def constraints(c: cp.Expression, sset: SpringSet, bounds: cp.Parameter | None =
 
 
 def _design_size(sset: SpringSet) -> int:
-    """Entries of the design :func:`recover` returns for ``sset``."""
+    """Entries of the design :func:`.recover` returns for ``sset``."""
     if sset.spring is None:
         return sset.size
     return 0 if isinstance(sset.spring, NoSpring) else sset.spring.n_design

@@ -3,7 +3,7 @@ relaxation (Verscheure et al. 2009's convex time-energy path tracking, applied t
 one-DOF four-bar; Eq. 5 reduced, the periodic counterpart of Eq. 7-8).
 
 In the crank angle, with ``beta = omega^2 / omega_mean^2`` as the variable, the
-grid problem of :func:`ams.convex.periodic.solve_grid` reads, per interval i (midpoint
+grid problem of :func:`.solve_grid` reads, per interval i (midpoint
 angle theta_m, step h)::
 
     omega_mean^2 [M (beta_{i+1} - beta_i) / (2 h) + M' (beta_i + beta_{i+1}) / 4]
@@ -20,7 +20,7 @@ the cost, so every true point (nu = sqrt(beta_bar)) is feasible in it: its optim
 a lower bound on the grid problem's global optimum. Using one nu everywhere is
 what makes it tight: lowering nu below the root to shave damping costs time and
 torque. ``surrogate="free"`` keeps a separate damping surrogate (the loose
-textbook form) for comparison. Bound tightening (:func:`tighten`) shrinks each
+textbook form) for comparison. Bound tightening (:func:`.tighten`) shrinks each
 node's speed band by two convex solves with the cost capped above a known feasible
 cost, which moves the chords up.
 

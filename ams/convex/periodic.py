@@ -8,8 +8,8 @@ at a given value (``spring_inertia``) rather than following Eq. 6, so that the
 problem is the same one the convex relaxation of :mod:`ams.convex.path` bounds.
 Cost: ``int T_motor^2 dt`` (no torque-rate term).
 
-* :func:`solve_time_domain` -- as the paper's OCP, in time (trapezoidal step of Eq. 7b);
-* :func:`solve_grid` -- on the crank-angle grid of the relaxation.
+* :func:`.solve_time_domain` -- as the paper's OCP, in time (trapezoidal step of Eq. 7b);
+* :func:`.solve_grid` -- on the crank-angle grid of the relaxation.
 
 The two transcriptions and the model's terms are in :mod:`ams.convex.periodic_nlp`.
 Both are built once per structure; a free design is found by a multistart over the

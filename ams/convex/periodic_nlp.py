@@ -60,7 +60,7 @@ def path_terms(theta: Any, theta_init: Any, inertia: Any, branch: int = 1, direc
 @cache
 def grid_solver(points: int, h: float, spring: SpringKind, branch: int, direction: int,
                 setup: Setup) -> tuple[ca.Function, int]:
-    """IPOPT for :func:`ams.convex.periodic.solve_grid` on K = ``points`` intervals of
+    """IPOPT for :func:`.solve_grid` on K = ``points`` intervals of
     ``h`` rad, and the size of its decision vector (the grid problem of the module
     doc); parameters (theta_init, held inertia)."""
     v = ca.SX.sym("v", 7)  # b_i, u_i, tau_i, b_i+1, tau_i+1, p0, p1
@@ -89,7 +89,7 @@ def grid_solver(points: int, h: float, spring: SpringKind, branch: int, directio
 @cache
 def time_solver(n: int, ts: float, spring: SpringKind, branch: int, direction: int,
                 setup: Setup) -> tuple[ca.Function, int]:
-    """IPOPT for :func:`ams.convex.periodic.solve_time_domain` on ``n`` samples of
+    """IPOPT for :func:`.solve_time_domain` on ``n`` samples of
     ``ts`` s, and the size of its decision vector (the time-domain problem of the module
     doc); parameters (theta_init, held inertia)."""
     v = ca.SX.sym("v", 7)  # theta_k, omega_k, u_k, theta_k+1, omega_k+1, p0, p1

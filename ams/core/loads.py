@@ -44,7 +44,7 @@ def grid(n: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class TableLoad:
-    """A periodic load over one shaft revolution on the grid :func:`grid`: ``inertia``
+    """A periodic load over one shaft revolution on the grid :func:`.loads.grid`: ``inertia``
     J (kg m^2, >= 0; a slider's is 0 at its dead centres), ``torque`` T_load (N m),
     ``damping`` c (N m s/rad, >= 0), each a tuple of n samples; ``harmonics`` of the
     Fourier fit (1 <= harmonics < n/2)."""
@@ -113,7 +113,7 @@ class LoadTerms:
 
 def fourier_coefficients(samples: Any, harmonics: int) -> tuple[float, np.ndarray, np.ndarray]:
     """``(a0, a, b)`` of ``a0 + sum_k a_k cos(k theta) + b_k sin(k theta)``, k = 1..
-    harmonics, fitted by least squares to samples on :func:`grid` (the truncated DFT;
+    harmonics, fitted by least squares to samples on :func:`.loads.grid` (the truncated DFT;
     the coefficients have the samples' unit, theta in rad)."""
     y = np.asarray(samples, dtype=float)
     c = np.fft.rfft(y) / y.size

@@ -183,7 +183,7 @@ def default_setup() -> Setup:
 
 
 def setup_or_default(setup: Setup | None) -> Setup:
-    """``setup`` itself, or Table 1 as shipped (:func:`default_setup`) if it is None."""
+    """``setup`` itself, or Table 1 as shipped (:func:`~ams.core.default_setup`) if it is None."""
     if setup is None:
         return default_setup()
     check_instance("setup", setup, Setup)

@@ -37,7 +37,7 @@ def add_parser(sub: Any) -> argparse.ArgumentParser:
 def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser,
                 fe_unit: Callable[[float], tuple[float, float]] | None = None) -> int:
     """Run ``python -m ams design`` with parsed ``args``; returns the exit status (no
-    units). ``fe_unit`` sizes an FE-designed unit (see :func:`ams.design.run.run_design`)."""
+    units). ``fe_unit`` sizes an FE-designed unit (see :func:`.run_design`)."""
     if args.jobs < 1:
         parser.error(f"--jobs must be an integer >= 1, got {args.jobs!r}")
     try:

@@ -2,7 +2,7 @@
 machine (mechanism, drive, motor, operating envelope, spring options), validated
 into a :class:`Machine` before any expensive work.
 
-Every key, its unit and its rule is in :data:`SCHEMA` (documented in the README's
+Every key, its unit and its rule is in ``SCHEMA`` (documented in the README's
 "Design your own machine"). A missing key, an unknown key, a value of the wrong type
 or sign, or a value that looks like a unit slip (millimetres for metres, degrees for
 radians, percent for a fraction, ...) raises :class:`MachineFileError` naming the
@@ -223,7 +223,7 @@ def read_table(path: Path, harmonics: int, shaft_inertia: float = 0.0) -> mech.T
 
 
 def load_machine(path: str | Path) -> Machine:
-    """Read and validate a machine file (see the module docstring and :data:`SCHEMA`)."""
+    """Read and validate a machine file (see the module docstring and ``SCHEMA``)."""
     path = Path(path)
     try:
         with open(path, "rb") as fh:

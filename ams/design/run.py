@@ -2,12 +2,12 @@
 spring, with a sinusoidal spring (co-designed per point) and with the adaptive spring
 (one unit amplitude for the envelope, unit angles per point; a point whose adaptive
 solution is worse than its sine solution is solved again from that one), through the
-sweep engine (:func:`ams.adaptive.sweep.run`: per-point cache, warm starts, joblib) and the
-envelope sizing (:func:`ams.adaptive.envelope.size_amplitude`, :func:`ams.adaptive.envelope.knee`).
+sweep engine (:func:`~ams.adaptive.run`: per-point cache, warm starts, joblib) and the
+envelope sizing (:func:`.size_amplitude`, :func:`.knee`).
 
 Per point: RMS and peak motor torque (N m), Eq. 9 energy of the OCP cycle (J), the
 adaptive spring's unit angles (rad) and resultant, and the break-even time (s) of the
-pre-set energy (:func:`ams.rig.preset.breakeven_time`; the pre-set energy of two
+pre-set energy (:func:`.breakeven_time`; the pre-set energy of two
 units of amplitude A and order n aligned is ``max U - min U = 4 A / n`` J, Sec. 5.3),
 with the per-revolution saving ``(E_none - E_adaptive) / revolutions`` over revolutions
 of ``60 / rpm`` s. The unit: the two units' rotor inertia by Eq. 6; and, if the
@@ -50,7 +50,7 @@ REPAIR = 0.01
 @dataclass
 class DesignRun:
     """A machine's design run. Points (P,), rpm-major: ``rpm`` (RPM), ``theta_init``
-    (rad), ``weights``; per case c in :data:`CASES`: ``c_success``, ``c_rms``,
+    (rad), ``weights``; per case c in ``CASES``: ``c_success``, ``c_rms``,
     ``c_peak`` (N m), ``c_energy`` (J per OCP cycle, Eq. 9), NaN where it failed, and
     ``c_message`` (the reason); ``sine_amplitude`` (N m), ``sine_phase`` (rad);
     ``phi1``, ``phi2`` (rad, wrapped to one unit period ``[-pi/n, pi/n)``),
@@ -58,7 +58,7 @@ class DesignRun:
     ``saving_per_rev`` (J), ``breakeven`` (s, inf if no saving);
     ``unit_amplitude`` (N m), ``sized`` (from the envelope sizing over the points that
     can be driven without a spring: the smallest candidate at or above
-    :func:`ams.adaptive.envelope.knee`, whose points are then in the cache; or given),
+    :func:`.knee`, whose points are then in the cache; or given),
     ``sizing_amplitudes``, ``sizing_mean_rms``, ``sizing_worst_rms`` (N m),
     ``sizing_worst_ratio`` (K,) (empty if not sized); ``rotor_inertia`` (kg m^2, two
     units, Eq. 6), ``preset_energy`` (J); the FE unit (NaN if not available):

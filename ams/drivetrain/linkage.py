@@ -97,7 +97,8 @@ def kinematics(theta: Any, linkage: Linkage, branch: int = 1) -> Kinematics:
 
 
 def loop_closure(theta: Any, linkage: Linkage, branch: int = 1) -> Kinematics:
-    """:func:`kinematics` (theta in rad, Sec. 3.1) without the argument checks, for the
+    """:func:`~ams.drivetrain.kinematics` (theta in rad, Sec. 3.1) without the argument checks,
+    for the
     package's models (their arguments are checked where they enter)."""
     psi = rocker_angle(theta, linkage, branch)
     theta = _floats(theta)

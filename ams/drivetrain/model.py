@@ -305,7 +305,7 @@ def simulate_reduced(torque: np.ndarray, design: Any, config: DrivetrainConfig,
                      x0: Any = (0.0, 0.0), substeps: int = 16) -> np.ndarray:
     """Simulate the reduced ODE (Eq. 5a, reduced) with zero-order-hold torque
     ``torque[k]`` (N m) on ``[k Ts, (k+1) Ts)`` (Ts = ``sample_time`` in s) with the
-    package's simulator (:func:`ams.drivetrain.sim.simulate`, RK4 with ``substeps`` substeps per
+    package's simulator (:func:`~ams.drivetrain.simulate`, RK4 with ``substeps`` substeps per
     sample); returns the states (N+1, 2) in rad, rad/s."""
     from . import sim
 

@@ -202,7 +202,7 @@ def simulate(rhs: ca.Function, x0: object, sample_time: float,
     ``measure`` is a buffer that is overwritten at the next sample (copy it to keep
     it). ``p``: the constant parameter vector of ``rhs``. Give exactly one of
     ``controls`` and ``controller``. ``compile``: evaluate the one-sample map in C
-    (:func:`compiled_step`; a new model compiles once, then the library is reused
+    (:func:`.compiled_step`; a new model compiles once, then the library is reused
     from disk).
     """
     plain = step_function(rhs, sample_time, substeps)

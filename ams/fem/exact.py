@@ -98,7 +98,7 @@ def source_coefficients(mags: tuple[Magnet, ...], k: np.ndarray) -> tuple[np.nda
     """Fourier coefficients ``b_{r,k}``, ``b_{theta,k}`` (T) of the remanence of ``mags``.
 
     Inside a magnet the remanence angle is ``phi0 + (s-1) theta`` relative to the radius
-    (``s`` from :attr:`~ams.fem.geometry.Magnet.slope`), so both components are sums of
+    (``s`` from ``Magnet.slope``), so both components are sums of
     exponentials.
     """
     k = np.asarray(k, dtype=float)

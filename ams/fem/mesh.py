@@ -213,7 +213,7 @@ def build_mesh(geometry: SpringGeometry, spec: MeshSpec | None = None) -> PolarM
 
 
 def mesh_geometry(geometry: SpringGeometry, spec: MeshSpec) -> PolarMesh:
-    """:func:`build_mesh` of a validated ``geometry`` and ``spec`` (the package's own call,
+    """:func:`.build_mesh` of a validated ``geometry`` and ``spec`` (the package's own call,
     e.g. the design loop's): the same mesh, without the argument checks."""
     n = spec.n_theta
     rot, sta = geometry.rotor, geometry.stator

@@ -1,6 +1,6 @@
 """The magnetostatic field solver: linear direct solve or Newton with a line search.
 
-:func:`prepare` turns a mesh into a :class:`Model` (element geometry, materials, magnet
+:func:`~ams.fem.prepare` turns a mesh into a :class:`Model` (element geometry, materials, magnet
 loads, the sparsity pattern of the fixed rotor and stator parts); :func:`solve` computes the
 vector potential ``A_z`` (Wb/m) for one rotor angle. For nonlinear iron the Newton
 iteration uses the exact tangent of ``H = nu(|B|^2) B``::
@@ -38,7 +38,7 @@ class ConvergenceError(RuntimeError):
 
 @dataclass
 class Model:
-    """A prepared field problem on a mesh (see :func:`prepare`).
+    """A prepared field problem on a mesh (see :func:`~ams.fem.prepare`).
 
     Element arrays (over all triangles, geometry in each triangle's own frame): ``area``
     (m^2), ``grad`` (1/m), ``kloc`` (``area G^T G``), ``nu`` (reluctivity of linear
@@ -133,7 +133,7 @@ def prepare(mesh: PolarMesh) -> Model:
 
 
 def field_model(mesh: PolarMesh) -> Model:
-    """:func:`prepare` of a validated ``mesh`` (the package's own call, e.g. the design
+    """:func:`~ams.fem.prepare` of a validated ``mesh`` (the package's own call, e.g. the design
     loop's): the same model, without the argument check."""
     area, grad = assemble.gradients(mesh.xy, mesh.tri)
     kloc = assemble.local_stiffness(area, grad)

@@ -13,7 +13,7 @@ an air annulus ``r1 < r < r2`` and becomes an area integral::
 
 which on first-order triangles is far less sensitive to the mesh than one circle. The paper
 (Sec. 4.1, Eq. 10-12) uses the FE torque of a 1 mm slice times the axial length ``l``; here
-:func:`scale_to_length` does that scaling. Positive torque turns the rotor counter-clockwise.
+:func:`.scale_to_length` does that scaling. Positive torque turns the rotor counter-clockwise.
 """
 
 from __future__ import annotations
@@ -168,7 +168,7 @@ def torque_curve(model: Model, angles: np.ndarray, tol: float = 1e-6,
 
 def torque_sweep(model: Model, angles: np.ndarray, tol: float = 1e-6, progress: bool = False,
                  with_maxwell: bool = True) -> TorqueCurve:
-    """:func:`torque_curve` of validated arguments (the package's own call, e.g. the design
+    """:func:`.torque_curve` of validated arguments (the package's own call, e.g. the design
     loop's): rotor ``angles`` (rad) on the mesh's grid, Newton tolerance ``tol`` (-); the
     same curve, without the argument checks."""
     from tqdm import tqdm

@@ -1,7 +1,7 @@
 """Speed, torque and design bounds of the co-design OCP (Eq. 8b-8e).
 
 Speed bounds are functions of time (variable bounds on omega_k) or of crank angle
-(four smooth-by-pieces inequality rows per stage, :func:`angle_rows`).
+(four smooth-by-pieces inequality rows per stage, :func:`.angle_rows`).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ RAMPS = ("period", "angle")
 LOWERS = ("tube", "zero")
 BASES = ("time", "angle")
 #: Rows of one stage's constraint function: the trapezoid residual (2) and, for
-#: speed bounds in crank angle, the four path-constraint rows of :func:`angle_rows`.
+#: speed bounds in crank angle, the four path-constraint rows of :func:`.angle_rows`.
 N_TRAPEZOID_ROWS = 2
 N_ANGLE_ROWS = 4
 #: ... and their NLP parameters (:func:`angle_bound_parameters`).
@@ -48,7 +48,7 @@ class SpeedBounds:
     functions of the crank angle (the ramp is tied to the crank: ``s(theta) =
     sqrt(theta / ramp_angle)`` over the first ``ramp_angle`` rad and likewise over
     the last, the constant-acceleration ramp drawn in the phase plane; path
-    constraints g(theta_k, omega_k) of each stage, see :func:`angle_rows`).
+    constraints g(theta_k, omega_k) of each stage, see :func:`.angle_rows`).
     tolerance: the band (dimensionless, in [0, 1)).
     """
 
@@ -78,7 +78,7 @@ def speed_bounds(config: OcpConfig, theta: np.ndarray | None = None
     """Lower and upper speed bounds in rad/s (Eq. 8b). Time basis: at the N + 1
     samples (``theta`` ignored). Angle basis: at the crank angles ``theta`` (rad),
     e.g. the nodes of a solution (the same bounds the constraint rows of
-    :func:`angle_rows` impose, together with ``0 <= omega <= (1 + tol) omega_mean``)."""
+    :func:`.angle_rows` impose, together with ``0 <= omega <= (1 + tol) omega_mean``)."""
     b = config.bounds
     w, tol = config.mean_speed, b.tolerance
     if b.basis == "angle":
@@ -158,7 +158,7 @@ def angle_rows(theta: ca.SX, omega: ca.SX, par: ca.SX) -> ca.SX:
 
 def constraint_bounds(config: OcpConfig) -> tuple[np.ndarray | float, np.ndarray | float]:
     """Bounds (lbg, ubg) of the stage constraints: 0 for the trapezoid residuals;
-    for the angle basis, the rows of :func:`angle_rows` at nodes 1..N-1 (the ones
+    for the angle basis, the rows of :func:`.angle_rows` at nodes 1..N-1 (the ones
     of the chosen lower bound; node N is fixed at rest at the end angle); the rows are
     dimensionless (rad/s and rad/s^2 residuals scaled by the mean speed)."""
     if config.bounds.basis == "time":

@@ -184,7 +184,7 @@ def as_dict(config: OcpConfig) -> dict:
 
 def config_from_dict(d: dict) -> OcpConfig:
     """Rebuild an :class:`OcpConfig` (Eq. 7-8 settings, SI units) from
-    ``OcpResult.config`` (its dict form, :func:`as_dict`)."""
+    ``OcpResult.config`` (its dict form, :func:`.as_dict`)."""
     check_instance("d", d, dict)
     d = dict(d)
     for name in ("spring", "bounds"):

@@ -9,7 +9,7 @@ Two measures (Sec. 3.2's trapezoidal transcription vs the continuous model):
   correction that would remove it, ``delta_k = M(theta_{k+1}) (omega_{k+1} -
   omega_exact) / Ts``; reported as ``RMS(delta) / RMS(u)`` (the discretisation
   error expressed in motor torque, the paper's figure of merit);
-* an open-loop run over the whole horizon from rest with :func:`ams.drivetrain.sim.simulate`
+* an open-loop run over the whole horizon from rest with :func:`~ams.drivetrain.simulate`
   (errors accumulate, so this is a stricter test of the bounds), with the largest
   speed-bound violation.
 
@@ -48,7 +48,7 @@ def resimulate(result: OcpResult, setup: Setup | None = None, rtol: float = 1e-1
                ) -> Resimulation:
     """Re-simulate ``result`` (an Eq. 7-8 solution) with its zero-order-hold torque:
     the one-interval runs with ``solve_ivp`` (DOP853, tolerances ``rtol``, ``atol``),
-    the open-loop run from rest with :func:`ams.drivetrain.sim.simulate` (RK4, ``substeps`` per
+    the open-loop run from rest with :func:`~ams.drivetrain.simulate` (RK4, ``substeps`` per
     sample); see module doc."""
     from scipy.integrate import solve_ivp  # 0.6 s to import: only when re-simulating
 

@@ -14,7 +14,7 @@ from .transcription import Layout
 
 def make_result(config: OcpConfig, w: np.ndarray, stats: dict, starts: list,
                 setup: Setup | None = None) -> OcpResult:
-    """Assemble an :class:`OcpResult` from the solution vector w and IPOPT's stats,
+    """Assemble an :class:`.OcpResult` from the solution vector w and IPOPT's stats,
     with the Table 3 metrics (RMS, peak in N m; Eq. 9 energy in J)."""
     s = setup_or_default(setup)
     layout = Layout(config.n, config.structure.n_design)

@@ -19,7 +19,7 @@ the SHA-256 of its own content stored in it (an edited number or input is caught
 the ``.npz`` matches the SHA-256 stored in the ``.json``; name, key, format, type and
 inputs are those asked for; the fields are exactly those of the dataclass.
 
-Load-only mode (:func:`load_only`, or the environment variable ``AMS_CACHE_LOAD_ONLY=1``)
+Load-only mode (:func:`.load_only`, or the environment variable ``AMS_CACHE_LOAD_ONLY=1``)
 never computes: a missing, stale or corrupt entry raises :class:`StaleResult` naming the
 result, what changed since it was computed, and ``make reproduce``. The tests run in it.
 """
@@ -123,7 +123,7 @@ def incremental() -> Iterator[None]:
 
 
 def is_load_only(root: Path = RESULTS) -> bool:
-    """True if results under ``root`` may only be loaded (:func:`load_only` or the
+    """True if results under ``root`` may only be loaded (:func:`.load_only` or the
     environment variable :data:`LOAD_ONLY_ENV`)."""
     if os.environ.get(LOAD_ONLY_ENV, "").strip().lower() in ("1", "true", "yes"):
         return True

@@ -9,7 +9,7 @@ for example :mod:`ams.results.fixed_spring`). Its dependencies are:
   inside functions included, so a lazy import counts). A package passed through on the
   way to a submodule (``ams``, ``ams.fem`` in ``from ..fem import mesh``) is executed,
   so its ``__init__.py`` and what that file imports count too (the faces of the
-  sub-packages import their names on first use, :func:`ams.lazy_exports`, which no
+  sub-packages import their names on first use, ``ams.lazy_exports``, which no
   static scan sees);
 * every data file under ``data/params`` and ``data/materials`` whose file name is
   written in a string of the code of one of those modules (``"setup.toml"``, ``"m19_bh.csv"``).

@@ -3,7 +3,7 @@ the FE design of one rotor-stator unit with NOMAD, the optimiser comparison, the
 harmonic, two FE units in series, the rotor inertia, a two-harmonic target and the 3D
 end-effect cross-check of the optimised unit's magnets (magpylib).
 
-Searches are cached through :func:`ams.repro.cache.get_or_compute` (``data/results/design_*``);
+Searches are cached through :func:`~ams.repro.get_or_compute` (``data/results/design_*``);
 their timings are those of the machine that made the cache. Torques: N m (2D ones N m/m),
 angles rad, lengths m, times s.
 """
@@ -262,7 +262,7 @@ def rotor_inertia(run: ComponentDesignRun | None = None) -> dict[str, float]:
 
 def end_effect(recompute: bool = False) -> m3d.EndEffect:
     """The optimised unit's magnets without iron in 3D (magpylib) at the design's axial
-    length, against the 2D ironless torque times that length, at :data:`END_ANGLES` (rad),
+    length, against the 2D ironless torque times that length, at ``END_ANGLES`` (rad),
     with the long-spring check (cached)."""
     run = design()
     return cache.get_or_compute(
@@ -286,7 +286,7 @@ def femm_export(run: ComponentDesignRun | None = None) -> str:
 
 def field_picture(run: ComponentDesignRun | None = None, angle: float = np.pi / 4) -> dict:
     """One field solve of the optimised unit at rotor ``angle`` (rad) on the design mesh,
-    for a picture: node ``xy`` (m, global), ``tri``, per-triangle ``b`` (|B|, T), nodal
+    for a picture: node ``xy`` (m, global), ``tri``, per-triangle ``b`` (``|B|``, T), nodal
     potential ``a`` (Wb/m) and the geometry."""
     run = run if run is not None else design()
     geom = geometry_of(run)

@@ -1,11 +1,11 @@
 """Results of the chapter "Your machine": the design run of the shipped slider-crank
 press (``examples/press.toml``, load table ``examples/press_load.csv`` from
-:func:`ams.design.examples.slider_crank_table`) through :func:`ams.design.run.run_design`,
+:func:`ams.design.examples.slider_crank_table`) through :func:`.run_design`,
 as ``python -m ams design examples/press.toml`` runs it.
 
 The OCP points are cached by the sweep engine in a scratch folder
 (``.cache/sweeps/machine_press``); the chapter's summary, a
-:class:`~ams.design.run.DesignRun`, is stored through :func:`ams.repro.cache.get_or_compute`
+:class:`~ams.design.run.DesignRun`, is stored through :func:`~ams.repro.get_or_compute`
 in ``data/results/machine_press``.
 """
 

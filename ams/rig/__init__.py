@@ -10,7 +10,7 @@ take checked ones):
   :class:`PresetManoeuvre`;
 * one run of the rig: :func:`run_rig` -> :class:`RigRun`;
 * the experiment of Table 5: :func:`experiment_ocp_config` (the OCPs to solve),
-  :data:`CASES` of :class:`Case`, :func:`run_case`;
+  ``CASES`` of :class:`Case`, :func:`run_case`;
 * iterative learning control: :func:`run_ilc` -> :class:`IlcHistory`;
 * pre-setting the spring (Sec. 5.3): :func:`simulate_preset` -> :class:`PresetResult`,
   :func:`breakeven_time`, :func:`preset_energy`.

@@ -60,7 +60,7 @@ class SpeedController:
     ``reference`` and ``feedforward``: (steps,) arrays at the controller rate (rad/s,
     N m). The logs ``torque`` (the command after saturation, what the drive reports
     as measured torque), ``speed`` (the estimate) and ``saturated`` fill as it runs.
-    Built by :func:`ams.rig.run.run_rig` from checked settings and signals.
+    Built by :func:`.run_rig` from checked settings and signals.
     """
 
     def __init__(self, gains: PIGains, reference: np.ndarray, feedforward: np.ndarray,

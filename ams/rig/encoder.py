@@ -21,7 +21,7 @@ DEFAULT_CPR = 8192
 @dataclass(frozen=True)
 class Encoder:
     """Incremental encoder with ``cpr`` counts per revolution, zeroed at t = 0 (built by
-    :func:`ams.rig.run.run_rig` from the checked :class:`~ams.rig.run.RigSettings`)."""
+    :func:`.run_rig` from the checked :class:`~ams.rig.run.RigSettings`)."""
 
     cpr: int = DEFAULT_CPR
 

@@ -12,7 +12,7 @@ same speed: the paper optimises the angles only in that problem, and a PI-only
 drive has no model-based optimum of its own (the angles minimise the torque the
 drive must supply along the optimised motion, which the PI then approximates on
 the linear reference). The OCPs use the prototype spring of Eq. 13 and the drive
-cycle of :mod:`ams.rig.cycle` (:func:`ams.rig.model_link.experiment_ocp_config`).
+cycle of :mod:`ams.rig.cycle` (:func:`.experiment_ocp_config`).
 """
 
 from __future__ import annotations

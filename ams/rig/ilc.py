@@ -84,7 +84,7 @@ def lifted_model(theta: np.ndarray, omega: np.ndarray, torque: np.ndarray,
     ``mismatches``: the plant to linearise (default: none, the OCP's model);
     ``substeps``: RK4 substeps per sample of the linearised step (2, i.e. 1/8000 s,
     is ample for a learning model and four times cheaper than the rig's 8). Called by
-    :func:`run_ilc` with its checked arguments (vectors of n samples, ``block <= n``)."""
+    :func:`.run_ilc` with its checked arguments (vectors of n samples, ``block <= n``)."""
     s = setup if setup is not None else default_setup()
     m = mismatches if mismatches is not None else Mismatches()
     n = torque.size
@@ -141,7 +141,7 @@ def learning_gain(p: np.ndarray, weight: float) -> np.ndarray:
 class ZeroPhaseFilter:
     """The Q-filter: a first-order low-pass of ``cutoff`` Hz on a grid of
     ``sample_time`` s run forward and then backward, ``Q = F^T F`` (symmetric, so
-    zero phase; gain <= 1); an infinite cutoff is Q = I. Built by :func:`run_ilc` from
+    zero phase; gain <= 1); an infinite cutoff is Q = I. Built by :func:`.run_ilc` from
     checked settings."""
 
     cutoff: float

@@ -3,7 +3,7 @@ one place to adapt when those interfaces change.
 
 * :func:`linkage_config` -- the drivetrain without a spring (the rig adds its own
   spring model with per-unit amplitudes, see :mod:`ams.rig.plant`);
-* :func:`experiment_ocp_config` -- the OCP of the experiments (Sec. 5.1): the
+* :func:`.experiment_ocp_config` -- the OCP of the experiments (Sec. 5.1): the
   prototype spring of Eq. 13, the 28.7 N m limit, 8 revolutions, a ramp within a
   quarter rotation, +-10 % speed band, theta_linkage(0) = pi;
 * :func:`result_config` and :func:`speed_bounds_on_grid` -- what the rig reads

@@ -127,7 +127,7 @@ class SineSpring:
         """Box of p: ``|a|, |b| <= amplitude_max / sqrt(2)`` (N m), so that ``A <=
         amplitude_max`` always (the disk of radius ``amplitude_max / sqrt(2)`` is
         reachable in every phase); polar: ``0 <= A <= amplitude_max``, the phase within
-        two periods of 0 (:func:`phase_box`)."""
+        two periods of 0 (:func:`.phase_box`)."""
         if self.polar:
             box = phase_box(self.order)
             return np.array([0.0, -box]), np.array([amplitude_max, box])

@@ -144,7 +144,7 @@ def features(wanted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def space_for(wanted: np.ndarray, **kw: Any) -> DesignSpace:
     """Eq. 11: a design space with ``N_A + N_R`` magnets per ring, nominal centres on the
-    wanted profile's first repeller (``kw`` passes on to :class:`DesignSpace`)."""
+    wanted profile's first repeller (``kw`` passes on to :class:`.DesignSpace`)."""
     att, rep = features(wanted)
     n = att.size + rep.size
     if n < 2:
@@ -234,7 +234,7 @@ def evaluate(space: DesignSpace, wanted: np.ndarray, x: np.ndarray,
              spec: MeshSpec = DESIGN_MESH, tol: float = DESIGN_TOL,
              budget: float | None = None) -> Evaluation:
     """Map ``x`` to a geometry, mesh it, solve the ``len(wanted)`` angles warm-started and
-    score it; ``budget`` is the magnet volume ``V_b`` (m^3; default :func:`magnet_budget`,
+    score it; ``budget`` is the magnet volume ``V_b`` (m^3; default :func:`.magnet_budget`,
     ``inf``: no budget). Never raises for a bad candidate: infeasible or failed ones come
     back with ``mismatch = inf`` and the reason (a black box must not throw)."""
     problem = DesignProblem(space, wanted, spec, tol)
@@ -245,9 +245,10 @@ def evaluate(space: DesignSpace, wanted: np.ndarray, x: np.ndarray,
 
 def evaluate_in(problem: DesignProblem, x: np.ndarray,
                 budget: float | None = None) -> Evaluation:
-    """:func:`evaluate` of the design vector ``x`` (thickness in m, the rest fractions or
+    """:func:`~ams.fem.design.evaluate` of the design vector ``x`` (thickness in m, the rest
+    fractions or
     integers) in a validated ``problem``, magnet budget ``budget`` (m^3; default
-    :func:`magnet_budget`): the searches' call, without the argument checks."""
+    :func:`.magnet_budget`): the searches' call, without the argument checks."""
     space, wanted = problem.space, problem.wanted
     budget = magnet_budget(wanted) if budget is None else float(budget)
     t0 = time.perf_counter()

@@ -1,12 +1,12 @@
 """Search of the component design (paper Sec. 4.1): NOMAD 4 and a SciPy alternative.
 
-Both minimise the design cost of :func:`ams.fem.design.cost.evaluate` (the Eq. 10
+Both minimise the design cost of :func:`~ams.fem.design.evaluate` (the Eq. 10
 mismatch plus the magnet-budget penalty) over a
 :class:`~ams.fem.design.space.DesignSpace` from a start vector, and stop on a number of
 evaluations or a wall time (NOMAD also on its own convergence: the mesh size falls below
 its tolerance).
 
-* :func:`run_nomad`: NOMAD 4 (MADS, the paper's optimiser) through PyNomad
+* :func:`.run_nomad`: NOMAD 4 (MADS, the paper's optimiser) through PyNomad
   (``pynomadbbo``), polarities as integer variables (``BB_INPUT_TYPE``); NOMAD hands out
   blocks of ``BB_MAX_BLOCK_SIZE = 2`` points, evaluated in 2 processes (joblib). An error
   inside the black box does not propagate through PyNomad, so every candidate is scored by
@@ -14,7 +14,7 @@ its tolerance).
   evaluation with their reason logged. NOMAD's quadratic-model search, its Nelder-Mead
   search and its model-based poll direction are switched off (plain ORTHO 2N polls):
   their internal work in 32 dimensions cost more than an FE evaluation.
-* :func:`run_scipy`: SciPy's bounded Powell search over the continuous entries, the
+* :func:`.run_scipy`: SciPy's bounded Powell search over the continuous entries, the
   discrete ones (polarities) held at the start's values: a continuous local search for one
   discrete choice, one process.
 

@@ -14,7 +14,7 @@ wanted torque profile), four entries:
 
 The geometry limits (radii, air gap, back irons) are fixed (:class:`GeometryLimits`); the
 axial length is not a design variable (Eq. 12, :mod:`ams.fem.design.cost`).
-:meth:`DesignSpace.infeasibility` says why a vector is not a design of the space (a bound,
+:meth:`.infeasibility` says why a vector is not a design of the space (a bound,
 its length, a non-integer polarity); :func:`to_geometry` maps a vector to an
 :class:`~ams.fem.geometry.SpringGeometry` or raises :class:`InfeasibleDesign` with the
 reason (also overlapping magnets, magnets closer than the mesh can resolve), before
@@ -48,7 +48,7 @@ class InfeasibleDesign(ValueError):
 @dataclass(frozen=True)
 class GeometryLimits:
     """Fixed radii (m) of the spring unit, those of the verification spring
-    (:func:`ams.fem.geometry.reference_spring`): rotor ring ``rotor_r_in..rotor_r_out`` with
+    (:func:`.reference_spring`): rotor ring ``rotor_r_in..rotor_r_out`` with
     its back iron up to ``rotor_iron_r``; stator ring ``stator_r_in..stator_r_out`` with its
     back iron from ``stator_iron_r``. The mechanical air gap is ``rotor_r_out..stator_r_in``.
     ``sink`` (m) raises the iron between the magnets by that depth (magnets sunk into the
@@ -131,7 +131,7 @@ class DesignSpace:
                 for i in range(self.n_magnets) for f in FIELDS]
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper bounds of every entry (units of :data:`UNITS`)."""
+        """Lower and upper bounds of every entry (units of ``UNITS``)."""
         b = {"polarity": (0.0, 1.0), "coverage": self.coverage, "thickness": self.thickness,
              "shift": self.shift}
         lo = np.array([b[f][0] for _ in range(2 * self.n_magnets) for f in FIELDS])
@@ -157,7 +157,7 @@ class DesignSpace:
 
     def infeasibility(self, x: np.ndarray) -> str:
         """Why ``x`` is not a design vector of the space (entries in the units of
-        :data:`UNITS`: thickness in m, the others fractions (-) or integers), naming the
+        ``UNITS``: thickness in m, the others fractions (-) or integers), naming the
         first bad entry; ``''`` if it is one."""
         try:
             x = np.asarray(x, dtype=float)
@@ -188,7 +188,7 @@ def to_geometry(space: DesignSpace, x: np.ndarray) -> SpringGeometry:
     docstring; thickness in m, coverage and shift as fractions (-) of the pitch).
 
     Raises :class:`InfeasibleDesign` (with the reason) for a vector that is not a design of
-    the space (:meth:`DesignSpace.infeasibility`), for overlapping neighbours, or for
+    the space (:meth:`.infeasibility`), for overlapping neighbours, or for
     neighbours closer than ``space.min_gap``.
     """
     reason = space.infeasibility(x)

@@ -6,7 +6,7 @@ the rotor inertia of two such units by Eq. 6; every other setting is the fixed-s
 chapter's (speed bounds, N scaling, alpha, E_magnet reading). The points are solved
 by :mod:`ams.adaptive.sweep` (warm starts, guard pass, per-point cache in a scratch folder,
 ``.cache/sweeps``); what the chapter shows is stored here, through
-:func:`ams.repro.cache.get_or_compute`, as small summaries in ``data/results``.
+:func:`~ams.repro.get_or_compute`, as small summaries in ``data/results``.
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ harmonic content, the nonlinear (M-19) spring and timing.
 
 Everything the chapter ``book/fem.md`` and the scorecard rows ``fem.*`` show comes from
 the functions here; those that take more than a second go through
-:func:`ams.repro.cache.get_or_compute` (``data/results/fem_*``). Torques are per metre of axial
+:func:`~ams.repro.get_or_compute` (``data/results/fem_*``). Torques are per metre of axial
 length (N m/m), angles in rad, times in s.
 """
 

@@ -27,7 +27,7 @@ TABLE1 = {
 
 
 def table1() -> dict[str, float]:
-    """Table 1 values as loaded by :func:`ams.core.params.default_setup`, by row id (SI units)."""
+    """Table 1 values as loaded by :func:`~ams.core.default_setup`, by row id (SI units)."""
     setup = default_setup()
     return {rid: float(attrgetter(path)(setup)) for rid, path in TABLE1.items()}
 

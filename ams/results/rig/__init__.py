@@ -294,7 +294,7 @@ PRESET_DURATIONS = (0.24, 0.48, 1.0)
 def breakeven(s: ExperimentStudy | None = None) -> dict[str, float]:
     """Per-cycle energy saving of OCP + AMS over OCP on the rig (J) at the speeds
     where it is smallest and largest, the pre-set energy (J) and the break-even
-    times (s, :func:`ams.rig.preset.breakeven_time`) with the cycle time there."""
+    times (s, :func:`.breakeven_time`) with the cycle time there."""
     st = s if s is not None else study()
     saving = st.energy[1] - st.energy[3]
     e = preset.preset_energy()
