@@ -238,7 +238,8 @@ def save(result: Any, name: str, key: str, inputs: Mapping, root: Path = RESULTS
 #: memory, a note of when and where, the write time): they differ from run to run, so a
 #: recomputed entry that differs only in them is not rewritten.
 TIMING_KEYS = frozenset({"created", "sha256", "npz_sha256", "wall", "cpu", "solve_time",
-                         "nlp_time", "build_time", "seconds", "peak_mb", "machine_note"})
+                         "nlp_time", "build_time", "resolve_time", "time_bound", "time_grid",
+                         "time_time", "seconds", "peak_mb", "machine_note"})
 
 
 def is_timing_key(key: str) -> bool:
