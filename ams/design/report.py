@@ -17,15 +17,12 @@ import io
 import json
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..core.checks import check_instance  # noqa: E402
-from .machine import Machine  # noqa: E402
-from .run import CASES, DesignRun, failures  # noqa: E402
+from ..core.checks import check_instance
+from .machine import Machine
+from .run import CASES, DesignRun, failures
 
 #: Figure names and captions of the report.
 FIGURES = {

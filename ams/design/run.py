@@ -193,7 +193,7 @@ def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "de
     order = machine.order
     run = {}
     for case, fixed in (("none", NoSpring(order)), ("sine", SineSpring(order))):
-        if case == "sine" and not machine.sine:
+        if isinstance(fixed, SineSpring) and not machine.sine:
             continue
         run[case] = sweep.run(configs(machine, fixed), machine.setup, jobs=jobs, root=root,
                               progress=progress)
