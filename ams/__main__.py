@@ -1,5 +1,5 @@
 """Command line: ``python -m ams scorecard [--json] [--recompute] [--update-reference]
-[--check-reference]``, ``python -m ams reproduce [--all] [module ...]``, ``python -m ams
+[--check-reference]``, ``python -m ams reproduce [--all] [--prune] [module ...]``, ``python -m ams
 sweep ...`` (see :mod:`ams.adaptive.cli`) and ``python -m ams design MACHINE.toml [--out
 DIR] [--jobs N]`` (see :mod:`ams.design.cli`)."""
 
@@ -32,6 +32,9 @@ def main(argv: list[str] | None = None) -> int:
                       help="chapter modules under ams.results, e.g. rig.ilc (default: all)")
     p_re.add_argument("--all", action="store_true", dest="everything",
                       help="recompute every result from scratch")
+    p_re.add_argument("--prune", action="store_true",
+                      help="after a run of every chapter, remove the cached files of "
+                      "data/results that no chapter read")
     p_sw = sweep_cli.add_parser(sub)
     p_de = design_cli.add_parser(sub)
     args = parser.parse_args(argv)
@@ -60,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
         return design_cli.run_command(args, p_de, fe_unit=component_design.fe_unit)
     if args.command == "reproduce":
         try:
-            reproduce(args.modules, everything=args.everything)
+            reproduce(args.modules, everything=args.everything, prune=args.prune)
         except ValueError as exc:
             parser.error(str(exc))
         return 0

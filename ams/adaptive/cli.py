@@ -16,8 +16,9 @@ import re
 from pathlib import Path
 from typing import Any
 
+from ..core.files import check_output_folder, worker_count
 from ..ocp import OcpConfig
-from ..repro.cache import RESULTS
+from ..repro.cache import CACHE_DIR_ENV, user_cache
 from ..springs.kinds import AdaptiveSpring, NoSpring, PrototypeSpring, SineSpring, SpringKind
 from . import sweep
 
@@ -33,10 +34,13 @@ def _number(text: str) -> float:
         if match:
             factor = float(match.group(1)) if match.group(1) not in ("", "+", "-") else float(
                 match.group(1) + "1")
-            value = factor * math.pi / (float(match.group(2)) if match.group(2) else 1.0)
+            divisor = float(match.group(2)) if match.group(2) else 1.0
+            if divisor == 0:
+                raise argparse.ArgumentTypeError(f"{text!r} divides by zero")
+            value = factor * math.pi / divisor
         else:
             value = float(text)
-    except ValueError:
+    except (ValueError, OverflowError):
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
@@ -132,8 +136,9 @@ def add_parser(sub: Any) -> argparse.ArgumentParser:
                    help="re-solve each point from its neighbours' solutions, keep the best")
     p.add_argument("--out", type=Path, default=Path("."),
                    help="folder for sweep.csv and sweep.json (default .)")
-    p.add_argument("--cache", type=Path, default=RESULTS,
-                   help="cache folder (default data/results)")
+    p.add_argument("--cache", type=Path, default=None,
+                   help=f"cache folder (default ${CACHE_DIR_ENV} or .cache/ams beside data; "
+                   "never data/results, which holds the book's results)")
     p.add_argument("--recompute", action="store_true", help="solve every point again")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
@@ -143,8 +148,13 @@ def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser) -> in
     """Run ``python -m ams sweep`` with parsed ``args`` (errors through ``parser``)."""
     if args.unit_amplitude is not None and "adaptive" not in args.spring:
         parser.error("--unit-amplitude applies only to --spring adaptive")
-    if args.out.exists() and not args.out.is_dir():
-        parser.error(f"--out: {str(args.out)!r} is not a folder")
+    cache_root = user_cache() if args.cache is None else args.cache
+    try:
+        check_output_folder("--out", args.out)
+        check_output_folder("--cache", cache_root)
+    except ValueError as exc:
+        parser.error(str(exc))
+    jobs = worker_count("--jobs", args.jobs)
     unit = 10.0 if args.unit_amplitude is None else args.unit_amplitude
     kinds: dict[str, SpringKind] = {"none": NoSpring(), "sine": SineSpring(),
                                     "prototype": PrototypeSpring(),
@@ -156,8 +166,8 @@ def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser) -> in
                              springs=[kinds[n] for n in args.spring])
     except ValueError as exc:
         parser.error(str(exc))
-    result = sweep.run(configs, jobs=args.jobs, chains=args.chains, guard=args.guard,
-                       recompute=args.recompute, root=args.cache, progress=not args.quiet)
+    result = sweep.run(configs, jobs=jobs, chains=args.chains or args.jobs, guard=args.guard,
+                       recompute=args.recompute, root=cache_root, progress=not args.quiet)
     print(result.table.format())
     args.out.mkdir(parents=True, exist_ok=True)
     csv_path = result.table.to_csv(args.out / "sweep.csv")

@@ -210,15 +210,17 @@ def climb(point: OcpConfig, amplitudes: Sequence[float], setup: Setup | None = N
 
 def size_amplitude(points: Sequence[OcpConfig], amplitudes: Sequence[float],
                    weights: Sequence[float] | None = None, setup: Setup | None = None,
-                   jobs: int = 1, root: Path = cache.RESULTS, recompute: bool = False,
+                   jobs: int = 1, root: Path | None = None, recompute: bool = False,
                    progress: bool = True, method: str = "ladder") -> EnvelopeSizing:
     """Tabulate the envelope's figures (see :class:`EnvelopeSizing`) over the candidate
     unit amplitudes (N m). ``points``: the operating points (their spring is replaced);
     ``weights``: of the points in the mean (default equal). Each point climbs the
     ladder of amplitudes (:func:`.climb` with ``method``, one joblib task per point,
     ``jobs`` at once) and is solved without spring (:func:`~ams.adaptive.run`); both are
-    cached under ``root`` (``recompute``: solve again)."""
+    cached under ``root`` (default :func:`ams.repro.cache.user_cache`; ``recompute``:
+    solve again)."""
     check_sequence("points", points, OcpConfig)
+    root = cache.user_cache() if root is None else root
     amps = check_vector("amplitudes (N m)", amplitudes, min_size=2)
     if np.any(amps <= 0) or np.any(np.diff(amps) <= 0):
         raise ValueError(f"amplitudes must be increasing values > 0 (N m), got {amps!r}")

@@ -86,7 +86,7 @@ class Sweep:
 
 def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
         chains: int | None = None, guard: bool = False, guard_rounds: int = 3,
-        recompute: bool = False, root: Path = cache.RESULTS, compile: bool = True,
+        recompute: bool = False, root: Path | None = None, compile: bool = True,
         progress: bool = True) -> Sweep:
     """Solve every point of ``configs`` (see the module docstring) and return the
     :class:`Sweep`. ``jobs``: parallel joblib tasks (the active
@@ -94,7 +94,8 @@ def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
     chains per spring kind (default ``jobs``; the results depend on it, never on
     timing);
     ``guard``: re-solve each point from its neighbours' solutions and keep the best;
-    ``recompute``: ignore cached points; ``root``: the cache folder."""
+    ``recompute``: ignore cached points; ``root``: the cache folder (default
+    :func:`ams.repro.cache.user_cache`, never ``data/results``)."""
     check_sequence("configs", configs, OcpConfig)
     jobs, guard_rounds = (check_integer(name, value, low=1, high=MAX_TASKS)
                           for name, value in (("jobs", jobs), ("guard_rounds", guard_rounds)))
@@ -102,6 +103,7 @@ def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
         chains = check_integer("chains", chains, low=1, high=MAX_TASKS)
     for name, flag in (("guard", guard), ("recompute", recompute)):
         check_bool(name, flag)
+    root = cache.user_cache() if root is None else root
     check_instance("root", root, (str, Path))
     t_start = time.perf_counter()
     configs = tuple(configs)

@@ -180,15 +180,17 @@ def _from_sine(machine: Machine, kind, adaptive: list, sine: list, root: Path) -
     return out
 
 
-def run_design(machine: Machine, jobs: int = 1, root: Path = cache.RESULTS / "design",
+def run_design(machine: Machine, jobs: int = 1, root: Path | None = None,
                progress: bool = True, fe_unit: Callable[[float], tuple[float, float]] | None = None,
                ) -> tuple[DesignRun, dict[str, list[OcpResult | None]]]:
     """Run the design of ``machine`` (see the module docstring); points are cached under
-    ``root``. ``fe_unit(amplitude)`` gives (axial length in m, rotor inertia in kg m^2) of
-    one FE-designed unit of that amplitude (N m), for example scaled by Eq. 12 from the
+    ``root`` (default ``design`` in :func:`ams.repro.cache.user_cache`).
+    ``fe_unit(amplitude)`` gives (axial length in m, rotor inertia in kg m^2) of one
+    FE-designed unit of that amplitude (N m), for example scaled by Eq. 12 from the
     component design (:func:`ams.results.component_design.fe_unit`); without it both are
     NaN. Returns the :class:`DesignRun` and the kept OCP results per case."""
     check_instance("machine", machine, Machine)
+    root = cache.user_cache() / "design" if root is None else root
     check_integer("jobs", jobs, low=1, high=1024)
     order = machine.order
     run = {}

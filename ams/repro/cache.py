@@ -19,6 +19,11 @@ the SHA-256 of its own content stored in it (an edited number or input is caught
 the ``.npz`` matches the SHA-256 stored in the ``.json``; name, key, format, type and
 inputs are those asked for; the fields are exactly those of the dataclass.
 
+User-generated caches (sweeps and design runs started by hand, :func:`user_cache`) live
+outside ``data/results``, which holds only what the book and the scorecard read: by
+default ``.cache/ams`` beside ``data``, or the folder named by the environment variable
+``AMS_CACHE_DIR``.
+
 Load-only mode (:func:`.load_only`, or the environment variable ``AMS_CACHE_LOAD_ONLY=1``)
 never computes: a missing, stale or corrupt entry raises :class:`StaleResult` naming the
 result, what changed since it was computed, and ``make reproduce``. The tests run in it.
@@ -43,7 +48,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from ..core.params import DATA
+from ..core.params import DATA, ROOT
 from .dependencies import dependencies
 
 RESULTS = DATA / "results"
@@ -51,8 +56,18 @@ RESULTS = DATA / "results"
 FORMAT = 2
 #: Set to 1 (or true/yes) for load-only mode in a whole process.
 LOAD_ONLY_ENV = "AMS_CACHE_LOAD_ONLY"
+#: Names the folder of user-generated caches (sweeps, design runs); see :func:`user_cache`.
+CACHE_DIR_ENV = "AMS_CACHE_DIR"
 
 R = TypeVar("R")
+
+
+def user_cache() -> Path:
+    """The folder of user-generated caches (a sweep or design run started by hand):
+    ``$AMS_CACHE_DIR`` if set, else ``.cache/ams`` beside ``data``. Never ``data/results``,
+    which the book and the scorecard read and ``reproduce`` keeps."""
+    chosen = os.environ.get(CACHE_DIR_ENV, "").strip()
+    return Path(chosen).expanduser() if chosen else ROOT / ".cache" / "ams"
 
 
 class StaleResult(LookupError):
@@ -61,13 +76,14 @@ class StaleResult(LookupError):
 
 @dataclasses.dataclass(frozen=True)
 class CacheEvent:
-    """One lookup: result ``name``, ``key``, ``root`` folder, and ``event``: "loaded",
-    "computed" or "refused" (load-only mode)."""
+    """One lookup: result ``name``, ``key``, ``root`` folder, ``event`` ("loaded",
+    "computed" or "refused" in load-only mode) and the canonical ``inputs``."""
 
     name: str
     key: str
     root: Path
     event: str
+    inputs: Any = None
 
 
 _LOAD_ONLY: list[Path | None] = []  # active load_only() scopes (None: every root)
@@ -142,9 +158,9 @@ def record() -> Iterator[list[CacheEvent]]:
         _RECORDERS.remove(events)
 
 
-def _note(name: str, key: str, root: Path, event: str) -> None:
+def _note(name: str, key: str, root: Path, event: str, inputs: Any = None) -> None:
     for events in _RECORDERS:
-        events.append(CacheEvent(name, key, Path(root), event))
+        events.append(CacheEvent(name, key, Path(root), event, inputs))
 
 
 # ----------------------------------------------------------------------- the key
@@ -365,7 +381,7 @@ def get_or_compute(
     if not recompute or _INCREMENTAL:
         try:
             result = load(result_type, name, key, root, inputs)
-            _note(name, key, root, "loaded")
+            _note(name, key, root, "loaded", canon)
             return result
         except FileNotFoundError:
             problem = _why_missing(name, key, canon, depends, root)
@@ -374,7 +390,7 @@ def get_or_compute(
             if not frozen:
                 warnings.warn(f"{exc}; recomputing", RuntimeWarning, stacklevel=2)
     if frozen:
-        _note(name, key, root, "refused")
+        _note(name, key, root, "refused", canon)
         source = producer(fn, module)
         chapter = source if isinstance(source, str) else getattr(source, "__name__", "")
         only = chapter.removeprefix("ams.results.") if chapter.startswith("ams.results.") else ""
@@ -386,6 +402,11 @@ def get_or_compute(
     result = fn()
     if not isinstance(result, result_type):
         raise TypeError(f"{name}: fn returned {type(result).__name__}, not {result_type.__name__}")
-    save(result, name, key, inputs, root, depends)
-    _note(name, key, root, "computed")
+    try:
+        save(result, name, key, inputs, root, depends)
+    except OSError as exc:  # a read-only or misplaced folder: keep the value, say so
+        warnings.warn(f"cannot store the computed result {name}/{key} in {root} "
+                      f"({type(exc).__name__}: {exc}); it is used but not kept",
+                      RuntimeWarning, stacklevel=2)
+    _note(name, key, root, "computed", canon)
     return result

@@ -8,14 +8,19 @@ are those already stored leaves its files untouched, so a run that changes no nu
 changes no committed file. Each chapter's line says how many results it computed and
 loaded, and how long it took.
 
-After a run of every chapter, a cached file of ``data/results`` that no chapter used is
-removed, but only in a result folder the run used: it was made by older code or data.
-A run of some chapters removes nothing.
+A run removes only the entries it has itself replaced: for each result it computed,
+an entry of the same result name and the same inputs under an older key (made by older
+code or data) that was written before the run started. It never removes a file it did
+not replace (another process's sweep points, a result of other inputs), so a sweep or a
+second reproduce running at the same time loses nothing. After a run of every chapter,
+the cached files of the result folders it used that no chapter read are counted; with
+``prune`` (``--prune``) those written before the run started are removed.
 """
 
 from __future__ import annotations
 
 import importlib
+import json
 import time
 from collections.abc import Sequence
 from contextlib import ExitStack
@@ -36,8 +41,45 @@ def _chosen(names: Sequence[str]) -> list[str]:
     return [m for m in modules if not names or m.removeprefix(PREFIX) in names]
 
 
-def _unused(events: Sequence[cache.CacheEvent], root: Path) -> list[Path]:
-    """Files of the result folders used by ``events`` whose key no event used."""
+def _entries(folder: Path) -> list[tuple[Path, dict]]:
+    """The ``(json path, metadata)`` of the readable entries of a result folder."""
+    out = []
+    for path in sorted(folder.glob("*.json")) if folder.is_dir() else []:
+        try:
+            meta = json.loads(path.read_text())
+        except (OSError, ValueError):
+            continue  # unreadable: not ours to judge
+        if isinstance(meta, dict):
+            out.append((path, meta))
+    return out
+
+
+def _pair(json_path: Path) -> list[Path]:
+    return [json_path.with_suffix(s) for s in (".npz", ".json")
+            if json_path.with_suffix(s).exists()]
+
+
+def _replaced(events: Sequence[cache.CacheEvent], root: Path, before: float) -> list[Path]:
+    """Files of entries that ``events`` replaced: same result name and inputs as a
+    computed entry, another key, written before ``before`` (a ``time.time()``)."""
+    computed: dict[str, dict[str, str]] = {}  # name -> {canonical inputs: new key}
+    for e in events:
+        if e.event == "computed" and e.root.resolve() == root.resolve():
+            inputs = json.dumps(e.inputs, sort_keys=True)
+            computed.setdefault(e.name, {})[inputs] = e.key
+    out = []
+    for name, new in computed.items():
+        for path, meta in _entries(root / name):
+            key = new.get(json.dumps(meta.get("inputs"), sort_keys=True))
+            if (key is not None and path.stem != key and meta.get("name") == name
+                    and path.stat().st_mtime < before):
+                out += _pair(path)
+    return out
+
+
+def _unused(events: Sequence[cache.CacheEvent], root: Path, before: float) -> list[Path]:
+    """Files of the result folders used by ``events`` whose key no event used, written
+    before ``before``."""
     used: dict[str, set[str]] = {}
     for e in events:
         if e.root.resolve() == root.resolve():
@@ -47,17 +89,20 @@ def _unused(events: Sequence[cache.CacheEvent], root: Path) -> list[Path]:
         folder = root / name
         if folder.is_dir():
             out += [p for p in sorted(folder.iterdir())
-                    if p.is_file() and p.suffix in (".npz", ".json") and p.stem not in keys]
+                    if p.is_file() and p.suffix in (".npz", ".json") and p.stem not in keys
+                    and p.stat().st_mtime < before]
     return out
 
 
 def reproduce(names: Sequence[str] = (), everything: bool = False,
-              root: Path = cache.RESULTS) -> list[Path]:
+              root: Path = cache.RESULTS, prune: bool = False) -> list[Path]:
     """Reproduce the chapters ``names`` (module names under ``ams.results``, e.g.
     ``"fixed_spring"`` or ``"rig.ilc"``; all if empty): only missing or stale results,
-    or every result if ``everything``. Returns the stale files removed (see the module
-    text). ``ValueError`` names an unknown chapter before anything runs."""
+    or every result if ``everything``. Returns the files removed: those of the entries
+    it replaced and, with ``prune`` on a run of every chapter, those no chapter read
+    (see the module text). ``ValueError`` names an unknown chapter before anything runs."""
     chosen = _chosen(names)
+    before = time.time()
     events: list[cache.CacheEvent] = []
     for name in chosen:
         print(f"== reproduce {name.removeprefix(PREFIX)}", flush=True)
@@ -73,11 +118,28 @@ def reproduce(names: Sequence[str] = (), everything: bool = False,
         print(f"   {sum(e.event == 'computed' for e in mine)} computed"
               f"{' (' + ', '.join(computed) + ')' if computed else ''}, {loaded} loaded, "
               f"{time.perf_counter() - t0:.1f} s", flush=True)
+    removed = _remove(_replaced(events, root, before))
+    if removed:
+        print(f"removed {len(removed)} cached files this run replaced (same inputs, "
+              "older code or data)")
     if names:
-        return []
-    stale = _unused(events, root)
-    for path in stale:
-        path.unlink()
-    if stale:
-        print(f"removed {len(stale)} cached files no chapter uses any more")
-    return stale
+        return removed
+    unused = [p for p in _unused(events, root, before) if p.exists()]
+    if unused and prune:
+        removed += _remove(unused)
+        print(f"removed {len(unused)} cached files no chapter read (--prune)")
+    elif unused:
+        print(f"kept {len(unused)} cached files no chapter read (other inputs, or written "
+              "by another process); `python -m ams reproduce --prune` removes them")
+    return removed
+
+
+def _remove(paths: Sequence[Path]) -> list[Path]:
+    done = []
+    for path in paths:
+        try:
+            path.unlink()
+        except FileNotFoundError:
+            continue
+        done.append(path)
+    return done
