@@ -155,7 +155,9 @@ def record() -> Iterator[list[CacheEvent]]:
     try:
         yield events
     finally:
-        _RECORDERS.remove(events)
+        # by identity: list.remove compares by value and would drop an enclosing
+        # recorder that holds the same events
+        del _RECORDERS[next(i for i, r in enumerate(_RECORDERS) if r is events)]
 
 
 def _note(name: str, key: str, root: Path, event: str, inputs: Any = None) -> None:
