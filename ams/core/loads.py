@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from . import backend as bk
+from . import limits
 from .checks import ArgumentTypeError, check_finite, check_integer, check_number
 
 #: Fewest samples of one revolution a table may have.
@@ -46,8 +47,11 @@ def grid(n: int) -> np.ndarray:
 class TableLoad:
     """A periodic load over one shaft revolution on the grid :func:`.loads.grid`: ``inertia``
     J (kg m^2, >= 0; a slider's is 0 at its dead centres), ``torque`` T_load (N m),
-    ``damping`` c (N m s/rad, >= 0), each a tuple of n samples; ``harmonics`` of the
-    Fourier fit (1 <= harmonics < n/2)."""
+    ``damping`` c (N m s/rad, >= 0), each a tuple of n samples (at most
+    :data:`~ams.core.limits.MAX_TABLE_ROWS`); ``harmonics`` of the Fourier fit (1 <=
+    harmonics < n/2), which must follow every column within
+    :data:`~ams.core.limits.FIT_RESIDUAL_SHARE` of its range
+    (:func:`~ams.core.limits.check_fit`: the load is periodic and the harmonics suffice)."""
 
     inertia: tuple[float, ...]
     torque: tuple[float, ...]
@@ -60,6 +64,8 @@ class TableLoad:
             if not isinstance(value, tuple | list | np.ndarray):
                 raise ArgumentTypeError(f"table {name} must be a tuple of samples, got {value!r}")
         n = len(self.inertia)
+        limits.check_count("table samples", n, limits.MAX_TABLE_ROWS,
+                           "the OCP sees only the Fourier fit; resample the table")
         if n < MIN_SAMPLES:
             raise ValueError(f"table: inertia has {n} samples, need at least {MIN_SAMPLES} "
                              "over one revolution")
@@ -70,13 +76,32 @@ class TableLoad:
         for name, value, non_negative in (("inertia (kg m^2)", self.inertia, True),
                                           ("torque (N m)", self.torque, False),
                                           ("damping (N m s/rad)", self.damping, True)):
+            _name_bad_row(f"table {name}", value)
             check_finite(f"table {name}", value, non_negative)
         check_integer("harmonics", self.harmonics, 1, (n - 1) // 2)
+        theta = grid(n)
+        for name, value in (("inertia", self.inertia), ("torque", self.torque),
+                            ("damping", self.damping)):
+            ((fit, _),) = _series(theta, [fourier_coefficients(value, self.harmonics)])
+            limits.check_fit(name, np.asarray(value, dtype=float), fit, self.harmonics)
 
     @property
     def samples(self) -> int:
         """Number of samples n."""
         return len(self.inertia)
+
+
+def _name_bad_row(name: str, value: Any) -> None:
+    """``ValueError`` naming the first sample (row, from 0) that is not a finite number."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return  # check_finite names the type
+    bad = np.flatnonzero(~np.isfinite(arr.ravel()))
+    if bad.size:
+        k = int(bad[0])
+        raise ValueError(f"{name}: row {k} (angle {2 * np.pi * k / arr.size:.4g} rad) is "
+                         f"{float(arr.ravel()[k])!r}, not a finite number ({bad.size} such rows)")
 
 
 @dataclass(frozen=True)

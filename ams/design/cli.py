@@ -16,6 +16,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from ..core.files import check_output_folder, worker_count
 from .machine import MachineFileError, load_machine
 from .report import write_report
 from .run import failures, run_design
@@ -40,16 +41,23 @@ def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser,
     units). ``fe_unit`` sizes an FE-designed unit (see :func:`.run_design`)."""
     if args.jobs < 1:
         parser.error(f"--jobs must be an integer >= 1, got {args.jobs!r}")
+    out = args.out or args.machine.resolve().parent / f"design_{args.machine.stem}"
+    try:
+        check_output_folder("--out", out)
+    except ValueError as exc:
+        parser.error(str(exc))
     try:
         machine = load_machine(args.machine)
     except (MachineFileError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    out = args.out or args.machine.resolve().parent / f"design_{args.machine.stem}"
-    if out.exists() and not out.is_dir():
-        parser.error(f"--out: {str(out)!r} is not a folder")
-    result, _ = run_design(machine, jobs=args.jobs, root=out / "cache", progress=not args.quiet,
-                           fe_unit=fe_unit)
+    jobs = worker_count("--jobs", args.jobs)
+    try:
+        result, _ = run_design(machine, jobs=jobs, root=out / "cache",
+                               progress=not args.quiet, fe_unit=fe_unit)
+    except ValueError as exc:  # a well-formed file whose values the model refuses
+        print(f"error: {args.machine.name}: {exc}", file=sys.stderr)
+        return 2
     paths = write_report(machine, result, out)
     print(f"report: {paths['html']} (also {paths['md'].name}, {paths['csv'].name}, "
           f"{paths['json'].name})")

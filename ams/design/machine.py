@@ -15,18 +15,22 @@ is read from a CSV file next to the machine file with the header
 from __future__ import annotations
 
 import dataclasses
+import io
 import math
 import tomllib
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ..core import limits
 from ..core import loads as mech
+from ..core.files import UserFileError, read_text
 from ..core.params import Linkage, Load, Motor, Setup, default_setup
 from ..ocp import OcpConfig, SpeedBounds
-from ..springs.kinds import SpringKind
+from ..springs.kinds import NoSpring, SpringKind
 
 NUM, INT, STR, BOOL, NUMS = "number", "integer", "string", "true or false", "list of numbers"
 # key: (type, unit, rule, slip) -- rule: "+" > 0, "0+" >= 0, "frac" in [0, 1), "sign" +-1,
@@ -184,15 +188,35 @@ def read_table(path: Path, harmonics: int, shaft_inertia: float = 0.0) -> mech.T
     if not path.is_file():
         raise MachineFileError(f"[mechanism] table = {path.name!r}: no such file next to the "
                                f"machine file ({path})")
-    header = path.read_text().splitlines()[0].strip().replace(" ", "")
+    try:
+        text = read_text(path, "table file")
+    except UserFileError as exc:
+        raise MachineFileError(str(exc)) from None
+    lines = text.splitlines()
+    header = lines[0].strip().replace(" ", "") if lines else ""
     if header != "angle,inertia,torque,damping":
         raise MachineFileError(f"{path.name}: header {header!r}: expected "
-                               "'angle,inertia,torque,damping' (rad, kg m^2, N m, N m s/rad)")
+                               "'angle,inertia,torque,damping' (rad, kg m^2, N m, N m s/rad)"
+                               f"{'; the file is empty' if not text.strip() else ''}")
+    if len(lines) - 1 > limits.MAX_TABLE_ROWS:
+        raise MachineFileError(f"{path.name}: {len(lines) - 1} rows: at most "
+                               f"{limits.MAX_TABLE_ROWS} rows of one revolution accepted (the "
+                               "OCP sees only the Fourier fit; resample the table)")
     try:
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # an empty table is reported below
+            data = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, ndmin=2)
     except ValueError as exc:
         raise MachineFileError(f"{path.name}: not a table of numbers ({exc})") from None
-    if data.shape[1] != 4 or data.shape[0] < mech.MIN_SAMPLES or not np.all(np.isfinite(data)):
+    if data.size == 0:
+        raise MachineFileError(f"{path.name}: no rows below the header: expected at least "
+                               f"{mech.MIN_SAMPLES} rows of 4 numbers")
+    bad = np.flatnonzero(~np.all(np.isfinite(data), axis=1)) if data.shape[1] == 4 else []
+    if len(bad):
+        k = int(bad[0])
+        raise MachineFileError(f"{path.name}: row {k + 1} below the header (line {k + 2}) is "
+                               f"{data[k].tolist()!r}: expected 4 finite numbers")
+    if data.shape[1] != 4 or data.shape[0] < mech.MIN_SAMPLES:
         raise MachineFileError(f"{path.name}: {data.shape[0]} rows of {data.shape[1]} columns: "
                                f"expected at least {mech.MIN_SAMPLES} rows of 4 finite numbers")
     angle = data[:, 0]
@@ -213,7 +237,12 @@ def read_table(path: Path, harmonics: int, shaft_inertia: float = 0.0) -> mech.T
     if harmonics > (angle.size - 1) // 2:
         raise MachineFileError(f"[mechanism] harmonics = {harmonics!r}: expected at most "
                                f"{(angle.size - 1) // 2} for a table of {angle.size} rows")
-    table = mech.TableLoad(tuple(data[:, 1]), tuple(data[:, 2]), tuple(data[:, 3]), harmonics)
+    try:
+        table = mech.TableLoad(tuple(data[:, 1]), tuple(data[:, 2]), tuple(data[:, 3]),
+                               harmonics)
+    except ValueError as exc:  # the harmonic fit misses the table (rows counted from 0)
+        raise MachineFileError(f"{path.name}: {exc} (row 0 is the first below the header)"
+                               ) from None
     fine = mech.evaluate(table, mech.grid(8 * angle.size)).inertia + shaft_inertia
     if np.min(fine) <= 0:
         raise MachineFileError(f"{path.name}: the Fourier fit of the inertia with harmonics = "
@@ -226,8 +255,9 @@ def load_machine(path: str | Path) -> Machine:
     """Read and validate a machine file (see the module docstring and ``SCHEMA``)."""
     path = Path(path)
     try:
-        with open(path, "rb") as fh:
-            raw = tomllib.load(fh)
+        raw = tomllib.loads(read_text(path, "machine file"))
+    except UserFileError as exc:
+        raise MachineFileError(str(exc)) from None
     except tomllib.TOMLDecodeError as exc:
         raise MachineFileError(f"{path.name}: not valid TOML ({exc})") from None
     unknown = sorted(set(raw) - set(SCHEMA))
@@ -235,6 +265,10 @@ def load_machine(path: str | Path) -> Machine:
         raise MachineFileError(f"{path.name}: unknown section [{unknown[0]}]; the sections "
                                f"are {', '.join(SCHEMA)}")
     meta = _section(path, raw, "machine", tuple(SCHEMA["machine"]))
+    for section in SCHEMA:
+        if section in raw and not isinstance(raw[section], dict):
+            raise MachineFileError(f"{path.name}: {section} = {raw[section]!r}: expected a "
+                                   f"section [{section}] (a table of keys)")
     kind = raw.get("mechanism", {}).get("kind")
     if kind not in MECHANISM_KEYS:
         raise MachineFileError(f'{path.name}: [mechanism] kind = {kind!r}: expected "fourbar" '
@@ -277,7 +311,15 @@ def load_machine(path: str | Path) -> Machine:
     coulomb = mech.Coulomb(drive["coulomb"], drive["coulomb_speed"]) if drive["coulomb"] else None
     setup = Setup(motor=motor, linkage=linkage, load=load, spring=base.spring, magnet=base.magnet,
                   table=table, coulomb=coulomb)
-    return Machine(
+    harmonics = [("spring order", spr["order"])]
+    if table is not None:
+        harmonics.append(("highest load harmonic", mec["harmonics"]))
+    try:  # the fastest point samples the harmonics most coarsely
+        limits.check_sampling(max(env["rpm"]), env["sample_time"], harmonics,
+                              f"{path.name}: [envelope] ")
+    except ValueError as exc:
+        raise MachineFileError(str(exc)) from None
+    machine = Machine(
         name=meta["name"], description=meta["description"], path=str(path), kind=kind,
         setup=setup, rpm=tuple(env["rpm"]), theta_init=tuple(env["theta_init"]),
         weights=tuple(weights), revolutions=env["revolutions"], tolerance=env["tolerance"],
@@ -285,6 +327,11 @@ def load_machine(path: str | Path) -> Machine:
         branch=mec.get("branch", 1), direction=mec.get("direction", 1), order=spr["order"],
         sine=spr["sine"], adaptive=spr["adaptive"], unit_amplitude=spr["unit_amplitude"],
         size_candidates=tuple(spr["size_candidates"] or ()))
+    try:  # the OCPs of the envelope can be built (horizon, bounds), before any work
+        configs(machine, NoSpring(machine.order))
+    except ValueError as exc:
+        raise MachineFileError(f"{path.name}: [envelope]: {exc}") from None
+    return machine
 
 
 def configs(machine: Machine, spring: SpringKind) -> list[OcpConfig]:

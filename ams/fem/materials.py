@@ -27,6 +27,8 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from ..core.checks import check_instance, check_number, check_vector
+from ..core.files import read_text
+from ..core.limits import check_polarisation
 from ..core.params import DATA
 
 MU0 = 4e-7 * np.pi  # vacuum permeability, H/m (the classical value; FEMM uses the same)
@@ -71,7 +73,9 @@ class BHCurve:
     """A soft-magnetic material given by its anhysteretic B-H curve.
 
     ``b`` (T) and ``h`` (A/m) are the measured points, starting at (0, 0), both strictly
-    increasing, with incremental slope ``dB/dH >= mu0`` between points (else ``ValueError``).
+    increasing, with incremental slope ``dB/dH >= mu0`` between points and polarisation
+    ``B - mu0 H`` at most :data:`~ams.core.limits.MAX_POLARISATION` (no soft iron
+    saturates higher; else ``ValueError``).
     """
 
     name: str
@@ -93,6 +97,7 @@ class BHCurve:
                 f"{bad} and {bad + 1}: "
                 f"(B, H) = ({b[bad]}, {h[bad]}) -> ({b[bad + 1]}, {h[bad + 1]})"
             )
+        check_polarisation(self.name, b, h, MU0)
         slope = np.diff(b) / np.diff(h)
         if np.any(slope < MU0 * (1 - 1e-9)):
             bad = int(np.flatnonzero(slope < MU0 * (1 - 1e-9))[0])
@@ -118,8 +123,10 @@ def load_magnet(path: str | Path = MATERIALS / "ndfeb_42h.toml") -> MagnetMateri
 
     Default: NdFeB 42H, the paper's magnet grade (Sec. 4.1).
     """
-    with open(path, "rb") as fh:
-        raw = tomllib.load(fh)
+    try:
+        raw = tomllib.loads(read_text(path, "magnet file"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{path}: not valid TOML ({exc})") from None
     for key in ("name", "br", "mu_r", "source"):
         if key not in raw:
             raise ValueError(f"{path}: missing key {key!r}")
@@ -134,7 +141,7 @@ def load_bh_curve(path: str | Path = MATERIALS / "m19_bh.csv", name: str = "M-19
     lines (which name its source) become ``source``.
     """
     path = Path(path)
-    lines = path.read_text().splitlines()
+    lines = read_text(path, "B-H curve file").splitlines()
     source = " ".join(ln.lstrip("# ").strip() for ln in lines if ln.startswith("#"))
     data = _read_csv(lines, path)
     return BHCurve(name, tuple(data[:, 0]), tuple(data[:, 1]), source)

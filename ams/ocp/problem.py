@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..core import limits
 from ..core.checks import (
     check_choice,
     check_finite,
@@ -22,7 +23,7 @@ from ..core.checks import (
 )
 from ..drivetrain.model import DrivetrainConfig
 from ..springs import kinds as spring_kinds
-from ..springs.kinds import NoSpring, SineSpring, SpringKind
+from ..springs.kinds import NoSpring, PrototypeSpring, SineSpring, SpringKind
 from .bounds import SpeedBounds
 
 #: The paper's horizon: N = 2100 samples at 600 RPM (Sec. 3.3).
@@ -103,8 +104,16 @@ class OcpConfig:
                 check_integer(name, getattr(self, name), low)
         for name in ("branch", "direction"):
             check_choice(name, getattr(self, name), (1, -1))
+        limits.check_count("starts", self.starts, limits.MAX_STARTS,
+                           "each start is a full NLP solve")
+        check_number("amplitude_max", self.amplitude_max, at_most=limits.MAX_AMPLITUDE)
         if self.design is not None:
             check_vector("design", self.design, size=self.spring.n_design)
+        if not isinstance(self.spring, NoSpring):  # the sampling of the spring's harmonics
+            top = max(getattr(self.spring, "orders", None) or (self.spring.main_order,))
+            if isinstance(self.spring, PrototypeSpring):
+                top = 2 * self.spring.main_order  # its phase-locked parasitic order
+            limits.check_sampling(self.rpm, self.sample_time, [("spring order", top)])
         if not 2 <= self.n <= MAX_INTERVALS:
             raise ValueError(f"the horizon N = {self.n} (from rpm = {self.rpm!r}, revolutions ="
                              f" {self.revolutions!r}, sample_time = {self.sample_time!r}, "

@@ -16,6 +16,7 @@ import numpy as np
 from ..core import backend as bk
 from ..core.angles import wrap
 from ..core.checks import check_number
+from ..core.limits import MAX_AMPLITUDE
 from ..core.params import Setup
 from .inertia import table1_inertia
 from .sine import check_order, phase_box, sine_unit_energy, sine_unit_torque, spread_phases
@@ -115,7 +116,8 @@ class AdaptiveSpring:
 
     def __post_init__(self) -> None:
         check_order(self.order)
-        check_number("unit_amplitude (N m)", self.unit_amplitude, allow_zero=True)
+        check_number("unit_amplitude (N m)", self.unit_amplitude, allow_zero=True,
+                     at_most=MAX_AMPLITUDE)
         if self.rotor_inertia is not None:
             check_number("rotor_inertia (kg m^2)", self.rotor_inertia, allow_zero=True,
                          at_most=1.0)
