@@ -55,6 +55,7 @@ from ..core.checks import (
     check_vector,
 )
 from ..core.params import Setup, setup_or_default
+from ..core.workers import die_with_parent
 from ..ocp import OcpConfig, OcpResult
 from ..ocp.guess import start_designs
 from ..repro import cache
@@ -176,6 +177,7 @@ def climb(point: OcpConfig, amplitudes: Sequence[float], setup: Setup | None = N
     costs), and with ``method`` "ladder" each start's path carried on with its unit
     angles (restarted cold from its start design if it fails), with "multistart" a
     cold multistart; the best of these solves is the point's solution there."""
+    die_with_parent()  # a worker never outlives the run
     amps = np.asarray(amplitudes, dtype=float)
     order = point.spring.main_order if isinstance(point.spring, AdaptiveSpring) else 2
     t0 = time.perf_counter()

@@ -27,6 +27,7 @@ import numpy as np
 from .. import ocp
 from ..core import angles, backend, metrics, stagewise
 from ..core.params import Setup
+from ..core.workers import die_with_parent
 from ..drivetrain import linkage
 from ..drivetrain import model as drivetrain
 from ..ocp import OcpConfig, OcpInfeasibleError, OcpResult, OcpSolveError
@@ -136,6 +137,7 @@ def run_chain(seed: SolvedPoint | None, items: list, setup: Setup,
               compile: bool) -> list[tuple[int, SolvedPoint | FailedPoint]]:
     """Solve the missing points of one chain in order; ``items`` are (index, config,
     cached record or None); each point starts from the last solved one."""
+    die_with_parent()  # a worker never outlives the sweep
     prev, out = seed, []
     for i, config, record in items:
         if record is None:
@@ -150,6 +152,7 @@ def guard_solve(config: OcpConfig, source: SolvedPoint, setup: Setup,
                 compile: bool) -> tuple[GuardCheck, SolvedPoint | None]:
     """Re-solve ``config`` warm-started from a neighbour's solution ``source``:
     the check and, if it succeeded, the solution."""
+    die_with_parent()
     record = solve_point(config, source, setup, compile)
     if isinstance(record, FailedPoint):
         return GuardCheck(False, None, record.status, 0, record.wall), None

@@ -23,6 +23,8 @@ the usual ones) and returns a :class:`Sweep`: the summary table
   ``n_jobs=1`` inside a task). Under ``joblib.parallel_config(backend="dask")`` with
   a ``dask.distributed.Client`` the chains run on the cluster's workers. The cache is
   read and written by the calling process only.
+* **Duplicates.** A point given twice is solved once: the repeats are merged (a
+  ``RuntimeWarning`` names them) and the table has one row per distinct point.
 * **Guard.** ``guard=True`` re-solves each point warm-started from each neighbour's
   solution (:func:`~ams.adaptive.grid.neighbours`: the next speed up and down, the next
   initial angle either side, round the circle when the angles close it) and keeps
@@ -35,6 +37,7 @@ from __future__ import annotations
 
 import json
 import time
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -106,7 +109,7 @@ def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
     root = cache.user_cache() if root is None else root
     check_instance("root", root, (str, Path))
     t_start = time.perf_counter()
-    configs = tuple(configs)
+    configs = _merge_duplicates(tuple(configs))
     s = setup_or_default(setup)
     store = PointStore(s, Path(root), (*MODEL_CODE, sweep_grid))
     records = [None if recompute else store.point(c) for c in configs]
@@ -135,6 +138,25 @@ def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
     results = tuple(as_result(r) if isinstance(r, SolvedPoint) else None for r in kept)
     return Sweep(configs=configs, table=table, results=results, solved=solved,
                  guard_solves=guard_solves, wall=time.perf_counter() - t_start)
+
+
+def _merge_duplicates(configs: tuple[OcpConfig, ...]) -> tuple[OcpConfig, ...]:
+    """``configs`` with each repeated point kept once, at its first place (a warning
+    names the repeats): a point solved twice would be its own warm start."""
+    first: dict[str, int] = {}
+    repeats = []
+    for i, c in enumerate(configs):
+        k = _key(as_dict(c))
+        if k in first:
+            repeats.append((i, first[k]))
+        else:
+            first[k] = i
+    if not repeats:
+        return configs
+    shown = ", ".join(f"{i} = {j}" for i, j in repeats[:5]) + (" ..." if len(repeats) > 5 else "")
+    warnings.warn(f"{len(repeats)} duplicate sweep point(s) merged (point {shown}); the table "
+                  f"has {len(first)} rows", RuntimeWarning, stacklevel=3)
+    return tuple(configs[i] for i in sorted(first.values()))
 
 
 def _guard(configs, kept, sources, gains, store, jobs, rounds, compile, progress,

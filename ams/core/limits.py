@@ -60,11 +60,13 @@ def samples_per_period(rpm: float, sample_time: float, order: int) -> float:
 
 
 def check_sampling(rpm: float, sample_time: float, orders: Sequence[tuple[str, int]],
-                   where: str = "") -> None:
+                   where: str = "", margin: bool = True) -> None:
     """Refuse (``ValueError``) a sampling below the Nyquist rate of any harmonic in
-    ``orders`` (pairs of what it is and its order, e.g. ``("spring order", 2)``), warn
-    (``RuntimeWarning``) below :data:`SAMPLES_PER_PERIOD` per period (see the module text).
-    ``where`` prefixes the message (a file name)."""
+    ``orders`` (pairs of what it is and its order, e.g. ``("spring order", 2)``); with
+    ``margin``, warn (``RuntimeWarning``) below :data:`SAMPLES_PER_PERIOD` per period (see
+    the module text). The margin applies to the spring's order, the harmonic the design
+    shapes; a load table's highest kept harmonic (a small correction) need only be below
+    the Nyquist rate. ``where`` prefixes the message (a file name)."""
     if not orders:
         return
     what, order = max(orders, key=lambda o: o[1])
@@ -74,9 +76,11 @@ def check_sampling(rpm: float, sample_time: float, orders: Sequence[tuple[str, i
             f"samples per revolution, {per_period:.3g} per period of the {what} {order}")
     if per_period < NYQUIST:
         raise ValueError(f"{text}: below the Nyquist rate of {NYQUIST} per period, the "
-                         "harmonic aliases and the answer means nothing; use sample_time <= "
-                         f"{60.0 / (rpm * order * SAMPLES_PER_PERIOD):.3g} s")
-    if per_period < SAMPLES_PER_PERIOD:
+                         "harmonic aliases and the answer means nothing; use sample_time < "
+                         f"{60.0 / (rpm * order * NYQUIST):.3g} s (<= "
+                         f"{60.0 / (rpm * order * SAMPLES_PER_PERIOD):.3g} s for "
+                         f"{SAMPLES_PER_PERIOD} samples per period)")
+    if margin and per_period < SAMPLES_PER_PERIOD:
         warnings.warn(f"{text}: fewer than {SAMPLES_PER_PERIOD} (5 x Nyquist), the torque "
                       "and the RMS are inaccurate; use sample_time <= "
                       f"{60.0 / (rpm * order * SAMPLES_PER_PERIOD):.3g} s",

@@ -311,12 +311,14 @@ def load_machine(path: str | Path) -> Machine:
     coulomb = mech.Coulomb(drive["coulomb"], drive["coulomb_speed"]) if drive["coulomb"] else None
     setup = Setup(motor=motor, linkage=linkage, load=load, spring=base.spring, magnet=base.magnet,
                   table=table, coulomb=coulomb)
-    harmonics = [("spring order", spr["order"])]
-    if table is not None:
-        harmonics.append(("highest load harmonic", mec["harmonics"]))
     try:  # the fastest point samples the harmonics most coarsely
-        limits.check_sampling(max(env["rpm"]), env["sample_time"], harmonics,
-                              f"{path.name}: [envelope] ")
+        where = f"{path.name}: [envelope] "
+        limits.check_sampling(max(env["rpm"]), env["sample_time"],
+                              [("spring order", spr["order"])], where)
+        if table is not None:
+            limits.check_sampling(max(env["rpm"]), env["sample_time"],
+                                  [("highest load harmonic", mec["harmonics"])], where,
+                                  margin=False)
     except ValueError as exc:
         raise MachineFileError(str(exc)) from None
     machine = Machine(

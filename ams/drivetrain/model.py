@@ -50,7 +50,7 @@ import numpy as np
 
 from ..core import backend as bk
 from ..core import loads as mech
-from ..core.checks import check_number
+from ..core.checks import check_number, check_vector
 from ..core.params import Setup, setup_or_default
 from ..springs.kinds import KINDS_TUPLE, SineSpring, SpringKind
 from . import linkage as lk
@@ -300,6 +300,12 @@ def _alg_jacobian(config: DrivetrainConfig, setup: Setup) -> ca.Function:
 
 
 # ------------------------------------------------------------------ simulation
+def _design(design: Any, config: DrivetrainConfig) -> np.ndarray:
+    """The design vector, of the length the spring kind reads (never truncated)."""
+    return check_vector(f"design (of the {config.spring.name} spring: {config.spring.n_design} "
+                        "values)", design, size=config.spring.n_design, min_size=0)
+
+
 def simulate_reduced(torque: np.ndarray, design: Any, config: DrivetrainConfig,
                      sample_time: float, setup: Setup | None = None,
                      x0: Any = (0.0, 0.0), substeps: int = 16) -> np.ndarray:
@@ -309,6 +315,7 @@ def simulate_reduced(torque: np.ndarray, design: Any, config: DrivetrainConfig,
     sample); returns the states (N+1, 2) in rad, rad/s."""
     from . import sim
 
+    design = _design(design, config)
     fn = model_functions(config, setup_or_default(setup))
     run = sim.simulate(fn.f_red, x0, sample_time, np.asarray(torque, dtype=float)[:, None],
                        np.asarray(design, dtype=float), substeps=substeps)
@@ -322,6 +329,7 @@ def simulate_dae(torque: np.ndarray, design: Any, config: DrivetrainConfig, samp
     torque (N m) over intervals of ``sample_time`` s;
     returns the differential states (N+1, 6) and algebraic states (N+1, 3), starting
     from the state consistent with the reduced state ``x0``."""
+    design = _design(design, config)
     s = setup_or_default(setup)
     fn = model_functions(config, s)
     f_ode, f_alg = fn.f_ode, fn.f_alg

@@ -59,6 +59,9 @@ LOAD_ONLY_ENV = "AMS_CACHE_LOAD_ONLY"
 #: Names the folder of user-generated caches (sweeps, design runs); see :func:`user_cache`.
 CACHE_DIR_ENV = "AMS_CACHE_DIR"
 
+#: Longest list of numbers an entry's inputs hold as such (longer ones are hashed).
+LARGE = 4096
+
 R = TypeVar("R")
 
 
@@ -93,7 +96,9 @@ _RECORDERS: list[list[CacheEvent]] = []
 
 def canonical(obj: Any) -> Any:
     """A JSON-able, canonical form of ``obj`` for hashing: dataclasses become dicts,
-    arrays lists, tuples lists, floats keep their full ``repr`` precision."""
+    arrays lists, tuples lists, floats keep their full ``repr`` precision; a list of more
+    than :data:`LARGE` numbers (a load table, a long array) becomes its SHA-256 and
+    length, so a cache entry never copies a large input."""
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         return {"__type__": type(obj).__name__, **{
             f.name: canonical(getattr(obj, f.name)) for f in dataclasses.fields(obj)
@@ -104,7 +109,11 @@ def canonical(obj: Any) -> Any:
         return {"__array__": obj.dtype.str, "shape": list(obj.shape),
                 "data": canonical(obj.ravel().tolist())}
     if isinstance(obj, list | tuple):
-        return [canonical(v) for v in obj]
+        items = [canonical(v) for v in obj]
+        if len(items) > LARGE and all(isinstance(v, int | float | str) for v in items):
+            text = json.dumps(items).encode()  # a large table: its hash, not a copy
+            return {"__sha256__": hashlib.sha256(text).hexdigest(), "length": len(items)}
+        return items
     if isinstance(obj, bool | None | str):
         return obj
     if isinstance(obj, int | np.integer):
