@@ -23,10 +23,19 @@ matrix of the plant with its mismatches. ``s`` is set relative to the largest
 singular value of P, ``s = weight * sigma_max(P)^2``. After every update the
 feed-forward is projected onto the torque limit (minus a margin for the PI),
 so the learned input never asks for more than the motor has.
+
+Before the first learning trial the condition is evaluated on the model (and, as the
+simulated rig knows it, on the plant with its mismatches); a factor >= 1 gives a
+``RuntimeWarning``: the learning may not converge. During learning, an error RMS that
+grew on each of the last two trials and exceeds the trial without learning (trial 0)
+or twice the best trial so far stops the learning: it diverges (a noise-level wobble
+after convergence, a few per cent, never trips it). The history says so in
+``status`` ("completed" or "diverged") and holds the trials run.
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
@@ -179,7 +188,8 @@ class IlcHistory:
     measured RMS and peak torque (N m), Eq. 9 energy (J); the measured speed error
     (n,) of the first and the last trial (rad/s) and the last feed-forward (n,) in
     N m; the model's and the true plant's convergence factors, and the true plant's
-    without the Q-filter (Q = I)."""
+    without the Q-filter (Q = I); ``status``: "completed" (every trial run) or
+    "diverged" (stopped early, see the module text; the arrays hold the trials run)."""
 
     error_rms: np.ndarray
     error_peak: np.ndarray
@@ -192,6 +202,23 @@ class IlcHistory:
     factor_model: float
     factor_true: float
     factor_true_without_q: float
+    status: str = "completed"
+
+
+#: Statuses of a learning run.
+STATUSES = ("completed", "diverged")
+#: Growth over the best trial's error RMS that, rising on two trials, means divergence.
+DIVERGENCE_RATIO = 2.0
+
+
+def diverging(error_rms: list[float]) -> bool:
+    """True when the error RMS (rad/s, one per trial) rose on each of the last two trials
+    and its last value exceeds the trial without learning (the first) or
+    :data:`DIVERGENCE_RATIO` times the best so far."""
+    if len(error_rms) < 3:
+        return False
+    a, b, c = error_rms[-3:]
+    return b > a and c > b and (c > error_rms[0] or c > DIVERGENCE_RATIO * min(error_rms))
 
 
 def run_ilc(reference: np.ndarray, feedforward: np.ndarray, theta: np.ndarray,
@@ -222,6 +249,14 @@ def run_ilc(reference: np.ndarray, feedforward: np.ndarray, theta: np.ndarray,
                           settings.mismatches, setup)
     gain = learning_gain(p_model, c.weight)
     q = ZeroPhaseFilter(c.q_cutoff, c.block * settings.sample_time)
+    factors = (convergence_factor(p_model, gain, q), convergence_factor(p_true, gain, q),
+               convergence_factor(p_true, gain, ZeroPhaseFilter(np.inf, q.sample_time)))
+    for what, factor in (("the model", factors[0]), ("the plant with its mismatches",
+                                                     factors[1])):
+        if factor >= 1.0:
+            warnings.warn(f"ILC convergence condition ||Q (I - L P)||_2 < 1 fails on {what} "
+                          f"(factor {factor:.3g}): the learning may diverge; raise "
+                          "ilc.weight or lower ilc.q_cutoff", RuntimeWarning, stacklevel=2)
     limit = (1 - c.margin) * settings.torque_limit
     base = feedforward[:n_used].reshape(nb, c.block)
     lo = np.minimum(-limit - base.min(axis=1), 0.0)
@@ -230,6 +265,7 @@ def run_ilc(reference: np.ndarray, feedforward: np.ndarray, theta: np.ndarray,
     stats: dict[str, list[float]] = {k: [] for k in ("er", "ep", "rms", "peak", "energy")}
     ff = feedforward.copy()
     errors = []
+    status = "completed"
     for trial in range(c.iterations + 1):
         noise = replace(settings.mismatches, seed=settings.mismatches.seed + trial)
         run = run_rig(reference, ff, design, replace(settings, mismatches=noise), setup)
@@ -240,6 +276,15 @@ def run_ilc(reference: np.ndarray, feedforward: np.ndarray, theta: np.ndarray,
         stats["rms"].append(run.rms)
         stats["peak"].append(run.peak)
         stats["energy"].append(run.energy)
+        if diverging(stats["er"]):
+            status = "diverged"
+            warnings.warn(f"ILC stopped at trial {trial}: the speed-error RMS grew on two "
+                          f"trials to {stats['er'][-1]:.3g} rad/s (trial 0: "
+                          f"{stats['er'][0]:.3g} rad/s); the learning diverges",
+                          RuntimeWarning, stacklevel=2)
+            break
+        if trial == c.iterations:
+            break  # the last trial learns nothing more
         # learn, then project onto the torque limit (block by block)
         e_blocks = err[:n_used].reshape(nb, c.block)[:, -1]
         correction = np.clip(q(correction + gain @ e_blocks), lo, hi)
@@ -247,6 +292,4 @@ def run_ilc(reference: np.ndarray, feedforward: np.ndarray, theta: np.ndarray,
         ff[:n_used] += np.repeat(correction, c.block)
     return IlcHistory(np.array(stats["er"]), np.array(stats["ep"]), np.array(stats["rms"]),
                       np.array(stats["peak"]), np.array(stats["energy"]), errors[0], errors[-1],
-                      run.feedforward, convergence_factor(p_model, gain, q),
-                      convergence_factor(p_true, gain, q),
-                      convergence_factor(p_true, gain, ZeroPhaseFilter(np.inf, q.sample_time)))
+                      run.feedforward, *factors, status=status)

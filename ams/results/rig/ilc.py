@@ -19,8 +19,8 @@ from . import CODE, TRACE_RPMS, ocp_pair, rig_settings
 @dataclass
 class IlcStudy:
     """ILC of OCP + AMS with all mismatches at one speed: the history (see
-    :class:`ams.rig.ilc.IlcHistory`) and the OCP's predicted RMS, peak (N m) and
-    energy (J)."""
+    :class:`ams.rig.ilc.IlcHistory`, with its ``status``: "completed" or "diverged")
+    and the OCP's predicted RMS, peak (N m) and energy (J)."""
 
     rpm: float
     error_rms: np.ndarray
@@ -39,6 +39,7 @@ class IlcStudy:
     ocp_peak: float
     ocp_energy: float
     torque_limit: float
+    status: str = "completed"
 
 
 def ilc_inputs(rpm: float, settings: RigSettings) -> tuple[experiment.CaseInputs, np.ndarray]:
@@ -66,7 +67,7 @@ def ilc_study(rpm: float, ilc_settings: ilc.IlcSettings | None = None,
                         h.feedforward.astype(f32), inputs.feedforward.astype(f32),
                         h.factor_model, h.factor_true, h.factor_true_without_q, ams.rms,
                         ams.peak, ams.energy,
-                        settings.torque_limit)
+                        settings.torque_limit, h.status)
 
     return cache.get_or_compute("rig_ilc", compute,
                                 {"rpm": rpm, "ilc": c, "settings": settings},
