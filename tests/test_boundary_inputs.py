@@ -308,3 +308,24 @@ def test_the_sweep_tasks_arm_the_parent_death_signal(monkeypatch):
     monkeypatch.setattr(points, "die_with_parent", lambda: calls.append(1))
     assert points.run_chain(None, [], default_setup(), False) == []
     assert calls == [1]
+
+
+# ------------------------------------------------------------- diagnosis
+def test_a_failed_solve_names_a_limit_only_on_evidence():
+    from ams.ocp import diagnose
+    from ams.ocp.bounds import speed_bounds
+    from ams.ocp.transcription import Layout
+
+    cfg = OcpConfig(revolutions=1.0, spring=NoSpring())
+    layout = Layout(cfg.n, n_p=0)
+    w = np.zeros(layout.n_w)
+    lb, ub = speed_bounds(cfg)
+    w[layout.omega()] = 0.5 * (lb + ub)  # inside the speed bounds
+    w[layout.torque()] = 0.1 * cfg.torque_limit
+    note = diagnose.likely_causes(cfg, layout, w, "Maximum_Iterations_Exceeded")
+    assert "no limit binds" in note and "torque_limit =" not in note
+    assert "Maximum_Iterations_Exceeded" in note
+    w[layout.torque()[: cfg.n // 2]] = cfg.torque_limit
+    note = diagnose.likely_causes(cfg, layout, w, "Infeasible_Problem_Detected")
+    assert "torque_limit = 20 N m (the last iterate holds 50 %" in note
+    assert "speed bounds (" not in note

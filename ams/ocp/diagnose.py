@@ -34,6 +34,11 @@ if TYPE_CHECKING:
 
 #: Safety factor of the necessary conditions (see the module docstring).
 MARGIN = 1.05
+#: Share of the samples at the torque limit from which a failed solve names that limit.
+TORQUE_EVIDENCE = 0.01
+#: Speed-bound violation (fraction of the mean speed) from which a failed solve names
+#: the speed bounds.
+SPEED_EVIDENCE = 1e-6
 
 
 def spring_energy_range(config: OcpConfig) -> float:
@@ -105,15 +110,27 @@ def refuse_infeasible(config: OcpConfig, setup: Setup | None = None) -> None:
 
 def likely_causes(config: OcpConfig, layout: Layout, w: np.ndarray, status: str) -> str:
     """A note naming the settings most likely responsible for a failed solve, from
-    IPOPT's last iterate ``w`` (never returned as a result): the share of samples with
-    the torque at its limit, the largest speed-bound violation and the horizon."""
+    IPOPT's last iterate ``w`` (never returned as a result). A limit is named only when
+    the iterate points at it: the torque limit when at least :data:`TORQUE_EVIDENCE` of
+    the samples sit at it, the speed bounds when the iterate violates them by more than
+    :data:`SPEED_EVIDENCE` of the mean speed; otherwise the note says that no limit
+    binds (a numerical failure: ``status``), with the horizon for reference."""
     torque = w[layout.torque()]
     omega = w[layout.omega()]
     at_limit = float(np.mean(np.abs(torque) > 0.99 * config.torque_limit))
     lb, ub = speed_bounds(config, w[layout.theta()])
     violation = float(np.max(np.maximum(lb - omega, 0) + np.maximum(omega - ub, 0)))
-    return (f"; likely binding: torque_limit = {config.torque_limit:g} N m (the last iterate "
-            f"holds {100 * at_limit:.0f} % of the samples at the limit), speed bounds "
-            f"(tolerance {config.bounds.tolerance:g}, largest violation {violation:.3g} rad/s)"
-            f", horizon N Ts = {config.n * config.sample_time:.4g} s for "
-            f"{config.revolutions:g} revolutions")
+    causes = []
+    if at_limit >= TORQUE_EVIDENCE:
+        causes.append(f"torque_limit = {config.torque_limit:g} N m (the last iterate holds "
+                      f"{100 * at_limit:.0f} % of the samples at the limit)")
+    if violation > SPEED_EVIDENCE * config.mean_speed:
+        causes.append(f"speed bounds (tolerance {config.bounds.tolerance:g}, the last iterate "
+                      f"violates them by up to {violation:.3g} rad/s)")
+    horizon = (f"horizon N Ts = {config.n * config.sample_time:.4g} s for "
+               f"{config.revolutions:g} revolutions")
+    if causes:
+        return "; likely binding: " + ", ".join(causes) + f"; {horizon}"
+    return (f"; no limit binds at the last iterate ({100 * at_limit:.0f} % of the samples at "
+            f"the torque limit, speed bounds met): IPOPT stopped with {status} (a numerical "
+            f"failure; more starts or another initial angle may help); {horizon}")
