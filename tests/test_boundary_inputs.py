@@ -329,3 +329,24 @@ def test_a_failed_solve_names_a_limit_only_on_evidence():
     note = diagnose.likely_causes(cfg, layout, w, "Infeasible_Problem_Detected")
     assert "torque_limit = 20 N m (the last iterate holds 50 %" in note
     assert "speed bounds (" not in note
+
+
+def test_a_machine_no_torque_can_drive_exits_1_at_once(tmp_path, capsys):
+    path = _machine(tmp_path, MACHINE.replace("coulomb = 0.02", "coulomb = 1e9"))
+    t0 = time.perf_counter()
+    assert main(["design", str(path), "--out", str(tmp_path / "r"), "--quiet"]) == 1
+    assert time.perf_counter() - t0 < 30
+    err = capsys.readouterr().err
+    assert "cannot be driven" in err and "Coulomb friction (1e+09 N m)" in err
+    _machine(tmp_path, torque=np.full(32, 1e7))
+    path.write_text(MACHINE)
+    with pytest.raises(MachineFileError, match=r"torque up to 1.*expected N m, at most 100000"):
+        load_machine(path)
+
+
+def test_a_half_revolution_fourier_input_names_the_gap():
+    from ams.springs import fourier
+
+    th = np.linspace(0.0, np.pi, 50)
+    with pytest.raises(ValueError, match=r"gap of 3.142 rad .* whole revolution"):
+        fourier.decompose(th, np.sin(2 * th))

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from ..core.files import check_output_folder, worker_count
-from .machine import MachineFileError, load_machine
+from .machine import MachineFileError, MachineUnsolvable, load_machine
 from .report import write_report
 from .run import failures, run_design
 
@@ -48,6 +48,9 @@ def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser,
         parser.error(str(exc))
     try:
         machine = load_machine(args.machine)
+    except MachineUnsolvable as exc:  # well-formed, but nothing can drive it
+        print(f"cannot be driven: {exc}", file=sys.stderr)
+        return 1
     except (MachineFileError, OSError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -93,6 +93,11 @@ class MachineFileError(ValueError):
     """A machine file breaks the schema; the message names file, key, value and unit."""
 
 
+class MachineUnsolvable(ValueError):
+    """A well-formed machine file whose machine no motor torque within its limit can
+    drive (a necessary condition fails; ``python -m ams design`` exits 1)."""
+
+
 @dataclass(frozen=True)
 class Machine:
     """A validated machine file: ``setup`` (the drivetrain's parameters, SI units),
@@ -231,6 +236,11 @@ def read_table(path: Path, harmonics: int, shaft_inertia: float = 0.0) -> mech.T
         if low < 0:
             raise MachineFileError(f"{path.name}: {name} down to {low!r}: expected values "
                                    f">= 0 in {unit}")
+    top = float(np.max(np.abs(data[:, 2])))
+    if top > limits.MAX_AMPLITUDE:
+        raise MachineFileError(f"{path.name}: torque up to {top:g}: "
+                               f"expected N m, at most {limits.MAX_AMPLITUDE:g}; that looks "
+                               "like N mm or a typo")
     if np.max(data[:, 1]) > 1e3:
         raise MachineFileError(f"{path.name}: inertia up to {np.max(data[:, 1])!r}: "
                                "expected kg m^2; that looks like g m^2 or kg cm^2")
@@ -249,6 +259,39 @@ def read_table(path: Path, harmonics: int, shaft_inertia: float = 0.0) -> mech.T
                                f"{harmonics} plus the motor and drive inertia goes down to "
                                f"{np.min(fine):.3g} kg m^2; use more samples or harmonics")
     return table
+
+
+def _check_drivable(path: Path, machine: Machine) -> None:
+    """A necessary condition at every speed of the envelope: over the ``revolutions`` at
+    speeds within ``(1 -+ tolerance)`` of the mean, the motor (at most ``torque_limit``)
+    must do the work of the Coulomb friction (at least ``T_c tanh(omega_low / omega_s)``
+    per rad) and the load's net absorbed work (``-mean(T_load)`` per rad), less the most
+    kinetic energy the drivetrain can give up (``J_max omega_high^2 / 2``); a spring
+    gives no net work over a revolution. :class:`MachineUnsolvable` when it fails at every
+    speed (a point that fails alone is reported by the design run)."""
+    from ..drivetrain.model import load_inertia
+
+    s, ocp = machine.setup, configs(machine, NoSpring(machine.order))[0]
+    absorbed = 0.0 if s.table is None else max(-float(np.mean(s.table.torque)), 0.0)
+    j_max = s.motor.inertia + s.linkage.crank_inertia + float(np.max(
+        load_inertia(np.linspace(0.0, 2 * np.pi, 721), ocp.drivetrain(), s)))
+    friction = s.coulomb.torque if s.coulomb is not None else 0.0
+    angle = 2 * np.pi * machine.revolutions
+    short = []
+    for rpm in machine.rpm:
+        w = 2 * np.pi * rpm / 60.0
+        low, high = (1 - machine.tolerance) * w, (1 + machine.tolerance) * w
+        lost = friction * (np.tanh(low / s.coulomb.speed) if s.coulomb is not None else 0.0)
+        need = (lost + absorbed) * angle - 0.5 * j_max * high**2
+        short.append(need > 1.05 * machine.torque_limit * angle)  # 5 % margin, as diagnose
+    if all(short):
+        raise MachineUnsolvable(
+            f"{path.name}: [envelope] torque_limit = {machine.torque_limit:g} N m cannot drive "
+            f"the machine at any of its speeds: the Coulomb friction ({friction:g} N m) and the "
+            f"load's mean absorbed torque ({absorbed:.4g} N m) need more work over "
+            f"{machine.revolutions:g} revolutions than the motor can do at its limit, even "
+            "with all the drivetrain's kinetic energy; a spring gives no net work over a "
+            "revolution")
 
 
 def load_machine(path: str | Path) -> Machine:
@@ -333,6 +376,7 @@ def load_machine(path: str | Path) -> Machine:
         configs(machine, NoSpring(machine.order))
     except ValueError as exc:
         raise MachineFileError(f"{path.name}: [envelope]: {exc}") from None
+    _check_drivable(path, machine)
     return machine
 
 

@@ -152,6 +152,12 @@ def decompose(
     if max_order is None:
         max_order = k_max
         if max_order < 1:
+            _, gap = _weights(th, period)
+            if th.size >= 3:
+                raise ValueError(
+                    f"the samples leave a gap of {gap:.4g} rad of the {period:.4g} rad period "
+                    f"uncovered (they span {period - gap:.4g} rad): no order can be "
+                    "resolved; give samples over the whole revolution")
             raise ValueError("too few samples: at least 3 distinct angles are needed")
     max_order = check_order(max_order, "max_order")
     if th.size < 2 * max_order + 1:
