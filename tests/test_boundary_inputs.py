@@ -163,7 +163,8 @@ def test_b_h_curves_outside_physics_are_refused(tmp_path):
 
 # ---------------------------------------------------------- sampling, bounds
 def test_sampling_below_nyquist_is_refused_and_coarse_sampling_warned():
-    with pytest.raises(ValueError, match=r"2.5 samples per revolution.*Nyquist"):
+    with pytest.raises(ValueError,
+                       match=r"rpm = 600 \(RPM\) gives 2.5 samples per revolution.*Nyquist"):
         OcpConfig(sample_time=0.04)  # 600 RPM: the issue's -83 % RMS case
     with pytest.warns(RuntimeWarning, match=r"8.33 per period of the spring order 2"):
         OcpConfig(sample_time=0.006)

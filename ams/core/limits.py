@@ -72,8 +72,9 @@ def check_sampling(rpm: float, sample_time: float, orders: Sequence[tuple[str, i
     what, order = max(orders, key=lambda o: o[1])
     per_period = samples_per_period(rpm, sample_time, order)
     per_rev = 60.0 / (rpm * sample_time)
-    text = (f"{where}sample_time = {sample_time:g} s at {rpm:g} RPM gives {per_rev:.3g} "
-            f"samples per revolution, {per_period:.3g} per period of the {what} {order}")
+    text = (f"{where}sample_time = {sample_time:g} s at rpm = {rpm:g} (RPM) gives "
+            f"{per_rev:.3g} samples per revolution, {per_period:.3g} per period of the {what} "
+            f"{order}")
     if per_period < NYQUIST:
         raise ValueError(f"{text}: below the Nyquist rate of {NYQUIST} per period, the "
                          "harmonic aliases and the answer means nothing; use sample_time < "

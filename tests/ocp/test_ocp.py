@@ -188,7 +188,8 @@ def test_infeasible_problem_raises_with_ipopt_status() -> None:
         ocp.solve(cfg)
     assert info.value.status and info.value.status != "Solve_Succeeded"
     assert info.value.status in str(info.value)
-    assert "torque_limit" in str(info.value) and "speed bounds" in str(info.value)
+    # the limit the last iterate points at is named, with its evidence
+    assert "likely binding: torque_limit = 8 N m (the last iterate holds" in str(info.value)
 
 
 def test_bad_inputs_raise() -> None:
