@@ -351,3 +351,12 @@ def test_a_half_revolution_fourier_input_names_the_gap():
     th = np.linspace(0.0, np.pi, 50)
     with pytest.raises(ValueError, match=r"gap of 3.142 rad .* whole revolution"):
         fourier.decompose(th, np.sin(2 * th))
+
+
+def test_a_budget_for_a_set_without_one_is_refused():
+    from ams.convex import feasible_sets, fixed_motion
+
+    motion = fixed_motion.constant_speed_motion(600.0)
+    plain = feasible_sets.SpringSet("orders", (2,), (None,))
+    with pytest.raises(ValueError, match=r"budget = 1.0 J was given.*no magnet-energy budget"):
+        fixed_motion.size_spring(motion, plain, budget=1.0)

@@ -280,6 +280,9 @@ def size_spring(motion: Motion, sset: SpringSet, inertia: float = 0.0, objective
     s = setup if setup is not None else default_setup()
     if sset.budget and budget is None:
         raise ValueError("this spring set has a magnet-energy budget: give budget (J)")
+    if not sset.budget and budget is not None:
+        raise ValueError(f"budget = {budget!r} J was given, but this spring set has no "
+                         "magnet-energy budget (build it with budget=True)")
     amps = tuple(sset.amplitudes) if bounds is None else tuple(bounds)
     sp = sizing_problem(motion, sset, inertia, objective, s)
     u0, g, ts = sp.u0, sp.g, motion.sample_time

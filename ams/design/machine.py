@@ -216,7 +216,8 @@ def read_table(path: Path, harmonics: int, shaft_inertia: float = 0.0) -> mech.T
     if data.size == 0:
         raise MachineFileError(f"{path.name}: no rows below the header: expected at least "
                                f"{mech.MIN_SAMPLES} rows of 4 numbers")
-    bad = np.flatnonzero(~np.all(np.isfinite(data), axis=1)) if data.shape[1] == 4 else []
+    bad = np.flatnonzero(~np.all(np.isfinite(data), axis=1) if data.shape[1] == 4
+                         else np.zeros(0, dtype=bool))
     if len(bad):
         k = int(bad[0])
         raise MachineFileError(f"{path.name}: row {k + 1} below the header (line {k + 2}) is "
