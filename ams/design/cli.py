@@ -1,7 +1,7 @@
-"""``python -m ams design MACHINE.toml [--out DIR] [--jobs N]``: size the adaptive
-spring for a machine described by a machine file (:mod:`ams.design.machine`), run the design
-over its envelope (:mod:`ams.design.run`, points cached under ``DIR/cache``, so a
-second run only reads) and write the report (:mod:`ams.design.report`) into ``DIR``.
+"""``python -m ams design MACHINE.toml [--out DIR] [--jobs N] [--cache C]``: size the
+adaptive spring for a machine described by a machine file (:mod:`ams.design.machine`), run
+the design over its envelope (:mod:`ams.design.run`, points cached under ``DIR/cache`` or
+``C``, so a second run only reads) and write the report (:mod:`ams.design.report`) into ``DIR``.
 
 Exit status 0 when every point was solved; 1 when some point cannot be driven within
 its limits (each such point and its binding limit is printed, and the report of the
@@ -31,6 +31,9 @@ def add_parser(sub: Any) -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=None,
                    help="report folder (default: design_<machine file name> beside it)")
     p.add_argument("--jobs", type=int, default=1, help="parallel processes (default 1)")
+    p.add_argument("--cache", type=Path, default=None,
+                   help="cache folder of the solved points (default: DIR/cache, beside the "
+                   "report; never data/results)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     return p
 
@@ -42,8 +45,10 @@ def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser,
     if args.jobs < 1:
         parser.error(f"--jobs must be an integer >= 1, got {args.jobs!r}")
     out = args.out or args.machine.resolve().parent / f"design_{args.machine.stem}"
+    cache_root = args.cache if args.cache is not None else out / "cache"
     try:
         check_output_folder("--out", out)
+        check_output_folder("--cache", cache_root)
     except ValueError as exc:
         parser.error(str(exc))
     try:
@@ -56,7 +61,7 @@ def run_command(args: argparse.Namespace, parser: argparse.ArgumentParser,
         return 2
     jobs = worker_count("--jobs", args.jobs)
     try:
-        result, _ = run_design(machine, jobs=jobs, root=out / "cache",
+        result, _ = run_design(machine, jobs=jobs, root=cache_root,
                                progress=not args.quiet, fe_unit=fe_unit)
     except ValueError as exc:  # a well-formed file whose values the model refuses
         print(f"error: {args.machine.name}: {exc}", file=sys.stderr)
