@@ -217,9 +217,13 @@ def test_duplicate_sweep_points_are_merged_with_a_note(tmp_path):
     from ams.adaptive import sweep
 
     small = OcpConfig(revolutions=1.0, starts=1, spring=NoSpring())
-    with pytest.warns(RuntimeWarning, match=r"1 duplicate sweep point\(s\) merged \(point 1 = 0"):
-        out = sweep.run([small, small], root=tmp_path, progress=False)
-    assert len(out.table) == 1 and out.table.warm_source[0] == -1
+    other = OcpConfig(revolutions=1.0, starts=1, spring=NoSpring(), theta_init=3.0)
+    with pytest.warns(RuntimeWarning, match=r"1 duplicate sweep point\(s\) merged \(point 2 = 0"):
+        out = sweep.run([small, other, small], root=tmp_path, progress=False)
+    assert out.solved == 2 and len(out.table) == 3  # solved once, rows line up with configs
+    assert out.table.cost[2] == out.table.cost[0] and out.configs[2] == small
+    assert all(w != i for i, w in enumerate(out.table.warm_source))  # never its own source
+    assert out.table.warm_source[0] == -1
 
 
 # --------------------------------------------------------------- the CLI

@@ -24,7 +24,8 @@ the usual ones) and returns a :class:`Sweep`: the summary table
   a ``dask.distributed.Client`` the chains run on the cluster's workers. The cache is
   read and written by the calling process only.
 * **Duplicates.** A point given twice is solved once: the repeats are merged (a
-  ``RuntimeWarning`` names them) and the table has one row per distinct point.
+  ``RuntimeWarning`` names them) and their rows repeat the first's (the table keeps one
+  row per point given, so it lines up with ``configs``).
 * **Guard.** ``guard=True`` re-solves each point warm-started from each neighbour's
   solution (:func:`~ams.adaptive.grid.neighbours`: the next speed up and down, the next
   initial angle either side, round the circle when the angles close it) and keeps
@@ -109,7 +110,9 @@ def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
     root = cache.user_cache() if root is None else root
     check_instance("root", root, (str, Path))
     t_start = time.perf_counter()
-    configs = _merge_duplicates(tuple(configs))
+    everything = tuple(configs)
+    source = _merge_duplicates(everything)  # each point's first occurrence
+    configs = tuple(everything[i] for i in sorted(set(source)))
     s = setup_or_default(setup)
     store = PointStore(s, Path(root), (*MODEL_CODE, sweep_grid))
     records = [None if recompute else store.point(c) for c in configs]
@@ -134,29 +137,32 @@ def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
     if guard:
         guard_solves = _guard(configs, kept, sources, gains, store, jobs, guard_rounds,
                               compile, progress, recompute)
+    if len(configs) < len(everything):  # a repeated point shares its first's solution
+        at = {i: k for k, i in enumerate(sorted(set(source)))}
+        back = [at[i] for i in source]
+        kept, cached = [kept[k] for k in back], [cached[k] for k in back]
+        gains = [gains[k] for k in back]
+        sources = [-1 if sources[k] < 0 else sorted(set(source))[sources[k]] for k in back]
+        configs = everything
     table = _table(configs, kept, cached, sources, gains)
     results = tuple(as_result(r) if isinstance(r, SolvedPoint) else None for r in kept)
     return Sweep(configs=configs, table=table, results=results, solved=solved,
                  guard_solves=guard_solves, wall=time.perf_counter() - t_start)
 
 
-def _merge_duplicates(configs: tuple[OcpConfig, ...]) -> tuple[OcpConfig, ...]:
-    """``configs`` with each repeated point kept once, at its first place (a warning
-    names the repeats): a point solved twice would be its own warm start."""
+def _merge_duplicates(configs: tuple[OcpConfig, ...]) -> list[int]:
+    """For each point of ``configs``, the index of its first occurrence; a warning names
+    the repeats (solved once: a point solved twice would be its own warm start)."""
     first: dict[str, int] = {}
-    repeats = []
-    for i, c in enumerate(configs):
-        k = _key(as_dict(c))
-        if k in first:
-            repeats.append((i, first[k]))
-        else:
-            first[k] = i
-    if not repeats:
-        return configs
-    shown = ", ".join(f"{i} = {j}" for i, j in repeats[:5]) + (" ..." if len(repeats) > 5 else "")
-    warnings.warn(f"{len(repeats)} duplicate sweep point(s) merged (point {shown}); the table "
-                  f"has {len(first)} rows", RuntimeWarning, stacklevel=3)
-    return tuple(configs[i] for i in sorted(first.values()))
+    source = [first.setdefault(_key(as_dict(c)), i) for i, c in enumerate(configs)]
+    repeats = [(i, j) for i, j in enumerate(source) if i != j]
+    if repeats:
+        shown = ", ".join(f"{i} = {j}" for i, j in repeats[:5]) + (
+            " ..." if len(repeats) > 5 else "")
+        warnings.warn(f"{len(repeats)} duplicate sweep point(s) merged (point {shown}): each "
+                      "is solved once and its row repeats the first's", RuntimeWarning,
+                      stacklevel=3)
+    return source
 
 
 def _guard(configs, kept, sources, gains, store, jobs, rounds, compile, progress,
@@ -218,7 +224,9 @@ def _key(config_dict: dict) -> str:
 
 
 def _table(configs, kept, cached, sources, gains) -> SweepTable:
-    index = {_key(as_dict(c)): i for i, c in enumerate(configs)}
+    index: dict[str, int] = {}
+    for i, c in enumerate(configs):
+        index.setdefault(_key(as_dict(c)), i)  # a repeated point's first occurrence
     rows = []
     for i, (config, record) in enumerate(zip(configs, kept, strict=True)):
         row = {"rpm": float(config.rpm), "theta_init": float(config.theta_init),
