@@ -364,3 +364,12 @@ def test_a_budget_for_a_set_without_one_is_refused():
     plain = feasible_sets.SpringSet("orders", (2,), (None,))
     with pytest.raises(ValueError, match=r"budget = 1.0 J was given.*no magnet-energy budget"):
         fixed_motion.size_spring(motion, plain, budget=1.0)
+
+
+def test_a_sweep_caps_its_workers_to_the_cores(tmp_path):
+    from ams.adaptive import sweep
+
+    small = OcpConfig(revolutions=1.0, starts=1, spring=NoSpring())
+    with pytest.warns(RuntimeWarning, match=rf"jobs = 1000 is more than the {os.cpu_count()} "):
+        out = sweep.run([small], jobs=1000, root=tmp_path, progress=False)
+    assert out.table.success[0]

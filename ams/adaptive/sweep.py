@@ -47,6 +47,7 @@ from joblib import Parallel, delayed
 from tqdm import tqdm
 
 from ..core.checks import check_bool, check_instance, check_integer, check_sequence
+from ..core.files import worker_count
 from ..core.params import Setup, setup_or_default
 from ..ocp import OcpConfig, OcpResult
 from ..ocp.problem import as_dict
@@ -109,6 +110,8 @@ def run(configs: Sequence[OcpConfig], setup: Setup | None = None, jobs: int = 1,
         check_bool(name, flag)
     root = cache.user_cache() if root is None else root
     check_instance("root", root, (str, Path))
+    chains = jobs if chains is None else chains  # the results depend on it, never on the cap
+    jobs = worker_count("jobs", jobs)
     t_start = time.perf_counter()
     everything = tuple(configs)
     source = _merge_duplicates(everything)  # each point's first occurrence

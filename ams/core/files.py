@@ -62,7 +62,15 @@ def check_output_folder(name: str, path: Path | str) -> Path:
 
 def worker_count(name: str, jobs: int) -> int:
     """``jobs`` capped to the machine's cores (``os.cpu_count()``), with a warning naming
-    ``name`` when the cap applies: more workers than cores only slow each other down."""
+    ``name`` when the cap applies: more workers than cores only slow each other down.
+    Under a joblib backend that runs elsewhere (Dask, Ray: not loky, multiprocessing or
+    threading) the count is left as it is."""
+    from joblib.parallel import get_active_backend
+
+    backend = type(get_active_backend()[0]).__name__
+    if backend not in ("LokyBackend", "MultiprocessingBackend", "ThreadingBackend",
+                       "SequentialBackend"):
+        return jobs  # a cluster's workers, not this machine's cores
     cores = os.cpu_count() or 1
     if jobs > cores:
         warnings.warn(f"{name} = {jobs} is more than the {cores} cores of this machine; "
