@@ -211,6 +211,15 @@ def test_a_design_vector_of_the_wrong_length_is_refused():
     with pytest.raises(ValueError, match="2 entries"):
         simulate_reduced(torque, [0.1, 0.2, 0.3], cfg, 1e-3)
     assert simulate_reduced(torque, [0.1, 0.2], cfg, 1e-3).shape == (5, 2)
+    # the spring kinds themselves: a 1-entry adaptive design was an IndexError, a 3-entry
+    # one was cut to two silently
+    for kind in (AdaptiveSpring(), SineSpring()):
+        for p in ([0.1], [0.1, 0.2, 0.3]):
+            with pytest.raises(ValueError, match=f"design p of the {kind.name} spring must "
+                                                 "have 2 entries"):
+                kind.torque(0.3, p)
+            with pytest.raises(ValueError, match="2 entries"):
+                kind.resultant(p)
 
 
 def test_duplicate_sweep_points_are_merged_with_a_note(tmp_path):

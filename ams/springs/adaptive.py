@@ -19,7 +19,14 @@ from ..core.checks import check_number
 from ..core.limits import MAX_AMPLITUDE
 from ..core.params import Setup
 from .inertia import table1_inertia
-from .sine import check_order, phase_box, sine_unit_energy, sine_unit_torque, spread_phases
+from .sine import (
+    check_order,
+    design_of,
+    phase_box,
+    sine_unit_energy,
+    sine_unit_torque,
+    spread_phases,
+)
 
 
 def adaptive_spring_torque(theta: Any, amplitude: Any, npp: int, phi1: Any, phi2: Any) -> Any:
@@ -134,14 +141,17 @@ class AdaptiveSpring:
 
     def coefficients(self, p: Any) -> np.ndarray:
         """Fourier coefficients ``(a, b)`` (N m) of the torque at the design p."""
+        p = design_of(self, p)
         return np.array(pair_coefficients(self.unit_amplitude, self.order, p[0], p[1]))
 
     def torque(self, theta: Any, p: Any) -> Any:
         """Torque in N m, ``A sin(Npp (theta + phi1)) + A sin(Npp (theta + phi2))``."""
+        p = design_of(self, p)
         return adaptive_spring_torque(theta, self.unit_amplitude, self.order, p[0], p[1])
 
     def energy(self, theta: Any, p: Any) -> Any:
         """Potential energy in J, the sum of the two units' (Eq. 1)."""
+        p = design_of(self, p)
         return adaptive_spring_energy(theta, self.unit_amplitude, self.order, p[0], p[1])
 
     def inertia(self, p: Any, setup: Setup | None = None) -> float:
@@ -160,6 +170,7 @@ class AdaptiveSpring:
 
     def resultant(self, p: Any) -> tuple[float, float]:
         """Eq. 4: (c in N m, psi in rad wrapped to one period)."""
+        p = design_of(self, p)
         a, ph = adaptive_amplitude_phase(self.unit_amplitude, self.order, float(p[0]),
                                          float(p[1]))
         return float(a), wrap(float(ph), 2 * np.pi / self.order)

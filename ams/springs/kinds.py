@@ -46,6 +46,7 @@ from .sine import (
     check_order,
     coefficient_energy,
     coefficient_torque,
+    design_of,
     phase_box,
     sine_unit_energy,
     sine_unit_torque,
@@ -97,6 +98,7 @@ class SineSpring:
 
     def coefficients(self, p: Any) -> np.ndarray:
         """Fourier coefficients ``(a, b)`` (N m) of the torque at the design p."""
+        p = design_of(self, p)
         if self.polar:
             n = self.order
             return np.array([p[0] * np.cos(n * p[1]), p[0] * np.sin(n * p[1])])
@@ -105,6 +107,7 @@ class SineSpring:
     def torque(self, theta: Any, p: Any) -> Any:
         """Torque in N m at theta (rad), Eq. 1: ``a sin(n theta) + b cos(n theta)`` (or
         ``A sin(n (theta + phi))`` if ``polar``)."""
+        p = design_of(self, p)
         if self.polar:
             return sine_unit_torque(theta, p[0], self.order, p[1])
         return coefficient_torque(theta, p[0], p[1], self.order)
@@ -112,6 +115,7 @@ class SineSpring:
     def energy(self, theta: Any, p: Any) -> Any:
         """Potential energy in J, ``(A/n)(1 + cos(n (theta + phi)))``, zero at the stable
         equilibria (``(A + a cos(n theta) - b sin(n theta)) / n`` in coefficients)."""
+        p = design_of(self, p)
         if self.polar:
             return sine_unit_energy(theta, p[0], self.order, p[1])
         return coefficient_energy(theta, p[0], p[1], self.order)
@@ -141,6 +145,7 @@ class SineSpring:
 
     def resultant(self, p: Any) -> tuple[float, float]:
         """(A in N m, phi in rad wrapped to ``[-pi/n, pi/n)``)."""
+        p = design_of(self, p)
         n = self.order
         if self.polar:
             a, ph = float(p[0]), float(p[1])

@@ -27,7 +27,7 @@ from .adaptive import (
 )
 from .inertia import table1_inertia
 from .series import FourierSeriesSpring
-from .sine import phase_box, sine_unit_energy
+from .sine import design_of, phase_box, sine_unit_energy
 
 #: Amplitudes of the prototype's 2nd- and 4th-order terms, N m (Eq. 13).
 PROTOTYPE_AMPLITUDES = (8.8, 1.8)
@@ -129,6 +129,7 @@ class PrototypeSpring:
 
     def coefficients(self, p: Any) -> np.ndarray:
         """Fourier coefficients ``(a_2, b_2, a_4, b_4)`` (N m) of the torque at p."""
+        p = design_of(self, p)
         out: list = []
         for n, a in zip(self.orders, PROTOTYPE_AMPLITUDES, strict=True):
             out += pair_coefficients(a, n, p[0], p[1])
@@ -136,10 +137,12 @@ class PrototypeSpring:
 
     def torque(self, theta: Any, p: Any) -> Any:
         """Torque in N m, Eq. 13."""
+        p = design_of(self, p)
         return prototype_torque(theta, p[0], p[1])
 
     def energy(self, theta: Any, p: Any) -> Any:
         """Potential energy in J, the sum over both orders and both units."""
+        p = design_of(self, p)
         return prototype_energy(theta, p[0], p[1])
 
     def inertia(self, p: Any, setup: Setup | None = None) -> float:
@@ -158,6 +161,7 @@ class PrototypeSpring:
 
     def resultant(self, p: Any) -> tuple[float, float]:
         """Main-order (Npp = 2) resultant of Eq. 4 with ``A = 8.8`` N m."""
+        p = design_of(self, p)
         n = PROTOTYPE_NPP
         a, ph = adaptive_amplitude_phase(PROTOTYPE_AMPLITUDES[0], n, float(p[0]), float(p[1]))
         return float(a), wrap(float(ph), 2 * np.pi / n)

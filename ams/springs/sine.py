@@ -39,6 +39,22 @@ def check_amplitude(value: Any, name: str = "amplitude") -> Any:
     return arr if arr.ndim else float(arr)
 
 
+def design_of(kind: Any, p: Any) -> Any:
+    """``p``, refused (``ValueError``) unless it has the ``kind.n_design`` entries the
+    kind reads along its first axis (a stack of designs, one per column, passes): a
+    shorter design would fail deep inside, a longer one be cut silently. Works on
+    numbers and on CasADi symbols alike."""
+    shape = getattr(p, "shape", None)
+    if shape is not None and len(shape) >= 1:
+        size = int(shape[0])
+    else:
+        size = len(p) if isinstance(p, list | tuple) else 1
+    if size != kind.n_design:
+        raise ValueError(f"design p of the {kind.name} spring must have {kind.n_design} "
+                         f"entries, got {size}: {p!r}")
+    return p
+
+
 def check_order(order: Any, name: str = "order") -> int:
     """Return ``order`` (dimensionless) as a positive int (at most ``MAX_ORDER``);
     raise ``ValueError`` otherwise (``TypeError`` for a non-number)."""
