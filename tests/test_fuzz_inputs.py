@@ -34,6 +34,8 @@ EXEMPT = {
     "springs.fourier.MeanTorqueWarning": "a warning class",
     "springs.fourier.FourierDecomposition": "a result record built by decompose()",
     "springs.fourier.ranked_orders": "takes only a FourierDecomposition, built by decompose()",
+    "springs.sine.design_of": "the spring kinds' design-length check (takes a kind; its "
+                              "refusals are tested in test_boundary_inputs.py)",
     **{f"springs.{fn.__module__.rsplit('.', 1)[1]}.{fn.__name__}":
        "a formula on numpy or CasADi; its numbers are checked by the spring kinds"
        for fn in (sine.electrical_phase, sine.sine_unit_torque, sine.sine_unit_energy,
