@@ -41,9 +41,10 @@ def check_amplitude(value: Any, name: str = "amplitude") -> Any:
 
 def design_of(kind: Any, p: Any) -> Any:
     """``p`` (the kind's design: phases in radians, amplitudes in N m), refused
-    (``ValueError``) unless it has the ``kind.n_design`` entries the kind reads along its first axis (a stack of designs, one per column, passes): a
-    shorter design would fail deep inside, a longer one be cut silently. Works on
-    numbers and on CasADi symbols alike."""
+    (``ValueError``) unless it has the ``kind.n_design`` entries the kind reads along
+    its first axis (a stack of designs, one per column, passes): a shorter design would
+    fail deep inside, a longer one be cut silently. Works on numbers and on CasADi
+    symbols alike."""
     shape = getattr(p, "shape", None)
     if shape is not None and len(shape) >= 1:
         size = int(shape[0])
