@@ -174,7 +174,7 @@ def rig_traces(traces: dict, names: list[str]) -> plt.Figure:
     ``ams.results.rig.trace``): reference and measured speed (rad/s) with the bounds
     for each case, measured torque (N m) and cumulative Eq. 9 energies (J) of the
     benchmark and OCP + AMS, against time (s)."""
-    fig, axes = plt.subplots(3, 2, figsize=(10, 7.2))
+    fig, axes = plt.subplots(3, 2, figsize=(7.0, 8.0), sharex=True, layout="constrained")
     for ax, name in zip(axes[:2].ravel(), names, strict=True):
         tr = traces[name]
         t = tr.time[:-1]
@@ -182,9 +182,10 @@ def rig_traces(traces: dict, names: list[str]) -> plt.Figure:
                         label="bounds")
         ax.plot(t, tr.omega_ref, color="k", lw=0.8, label="ω_ref")
         ax.plot(t, tr.omega_meas, color=CASE_COLORS[name], lw=0.8, label="ω_meas")
-        ax.set_title(name, fontsize=9)
+        ax.set_title(name, fontsize=10)
         ax.set_ylabel("rad/s")
-    axes[0, 0].legend(fontsize=7, loc="lower center")
+    fig.legend(*axes[0, 0].get_legend_handles_labels(), loc="outside upper center", ncol=3,
+               fontsize=9)
     for name in ("benchmark", "OCP + AMS"):
         tr = traces[name]
         t = tr.time[:-1]
@@ -197,6 +198,6 @@ def rig_traces(traces: dict, names: list[str]) -> plt.Figure:
     axes[2, 1].set_ylabel("energy (J)")
     for ax in axes[2]:
         ax.set_xlabel("time (s)")
-        ax.legend(fontsize=7)
-    fig.tight_layout()
+    handles, labels = axes[2, 1].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=2, fontsize=9)
     return fig

@@ -9,7 +9,10 @@ links to its chapter only when its status is not ``"not yet"``.
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
+
+from . import scorecard
 
 #: The allowed statuses.
 STATUSES = ("reproduced", "partly", "not yet", "not applicable")
@@ -119,28 +122,22 @@ OFF_REASONS: dict[str, tuple[str, str]] = {
     "design.rotor_inertia": ("the fixed envelope's solid rotor back iron (10-24 mm) carries about half of it; Table 1 is the prototype's rotor", "design-inertia"),
     "design.magnet_volume_ratio": ("in the fixed envelope no design found stores the wanted energy in the Eq. 6 volume; the budget is a penalty", "design-budget"),
     "design.torque_match": ("the magnet-volume budget we add trades match for magnet (without it our match was above the paper's)", "design-budget"),
-    "preset.breakeven_low": ("our per-cycle saving at low speed is half the paper's", "rig-preset"),
-    "experiment.benchmark_peak_torque": ("the paper gives no PI bandwidth; ours (15 Hz) never saturates the benchmark", "rig-experiment"),
-    "experiment.energy_saving_low": ("the energy saving of OCP + AMS over OCP is lower in our model, mismatches off too", "rig-experiment"),
-    "experiment.energy_saving_high": ("the energy saving of OCP + AMS over OCP is lower in our model, mismatches off too", "rig-experiment"),
-    "experiment.vs_benchmark.rms_reduction_min": ("relative to a PI benchmark whose bandwidth the paper does not give", "rig-experiment"),
-    "experiment.vs_benchmark.rms_reduction_max": ("relative to a PI benchmark whose bandwidth the paper does not give", "rig-experiment"),
-    "experiment.vs_benchmark.max_reduction_min": ("relative to a PI benchmark whose bandwidth the paper does not give", "rig-experiment"),
-    "experiment.vs_benchmark.max_reduction_max": ("relative to a PI benchmark whose bandwidth the paper does not give", "rig-experiment"),
-    "experiment.vs_benchmark.energy_reduction_min": ("relative to a PI benchmark whose bandwidth the paper does not give", "rig-experiment"),
-    "experiment.vs_benchmark.energy_reduction_max": ("relative to a PI benchmark whose bandwidth the paper does not give", "rig-experiment"),
-    "experiment.vs_ocp.rms_reduction_min": ("the simulated rig's OCP case differs from the real rig's (see the chapter)", "rig-experiment"),
-    "experiment.vs_ocp.rms_reduction_max": ("the simulated rig's OCP case differs from the real rig's (see the chapter)", "rig-experiment"),
-    "experiment.vs_ocp.max_reduction_min": ("the simulated rig's OCP case differs from the real rig's (see the chapter)", "rig-experiment"),
-    "experiment.vs_ocp.max_reduction_max": ("the simulated rig's OCP case differs from the real rig's (see the chapter)", "rig-experiment"),
-    "experiment.vs_ocp.energy_reduction_min": ("the simulated rig's OCP case differs from the real rig's (see the chapter)", "rig-experiment"),
-    "experiment.vs_ocp.energy_reduction_max": ("the simulated rig's OCP case differs from the real rig's (see the chapter)", "rig-experiment"),
 }
 
 
 def off_reason(row_id: str) -> tuple[str, str] | None:
-    """The reason and section label of an ``off`` row, or None if none is recorded."""
-    return OFF_REASONS.get(row_id)
+    """The reason and section label of an ``off`` row, or None if none is recorded: from
+    :data:`OFF_REASONS`, else from a results module's ``off_reasons()`` (reasons computed
+    by a study; the modules are found by name at run time, as the scorecard finds them)."""
+    if row_id in OFF_REASONS:
+        return OFF_REASONS[row_id]
+    for name in scorecard.result_modules():
+        module = importlib.import_module(name)
+        if hasattr(module, "off_reasons"):
+            found = module.off_reasons().get(row_id)
+            if found is not None:
+                return found
+    return None
 
 
 def where(entry: Entry) -> str:

@@ -25,6 +25,7 @@ from ..core.params import DATA
 PAPER_VALUES = DATA / "paper_values.toml"
 VERIFICATION_TARGETS = DATA / "verification_targets.toml"
 TOL_KINDS = ("abs", "rel", "pp", "le", "ge")
+ROLES = ("result", "input", "calibration", "prediction")
 
 
 @dataclass(frozen=True)
@@ -40,13 +41,14 @@ class Reference:
     tol: float
     why: str
     kind: str  # "paper" or "target"
-    role: str = "result"  # "result" or "input" (a setting the model reads)
+    role: str = "result"  # "result", "input" (a setting the model reads), or for a fitted
+    # model: "calibration" (a number it was fitted to) or "prediction" (one it was not)
 
     def __post_init__(self) -> None:
         check_number(f"{self.id}: value", self.value, positive=False)
         check_number(f"{self.id}: tol", self.tol, allow_zero=True)
         for name, options in (("tol_kind", TOL_KINDS), ("kind", ("paper", "target")),
-                              ("role", ("result", "input"))):
+                              ("role", ROLES)):
             check_choice(f"{self.id}: {name}", getattr(self, name), options)
 
 
@@ -92,7 +94,7 @@ def load_references(path: Path, kind: str) -> list[Reference]:
             raise ValueError(f"{path.name}: row {rid} lacks {sorted(missing)}")
         if row["tol_kind"] not in TOL_KINDS:
             raise ValueError(f"{path.name}: row {rid} has tol_kind {row['tol_kind']!r}")
-        if row.get("role", "result") not in ("result", "input"):
+        if row.get("role", "result") not in ROLES:
             raise ValueError(f"{path.name}: row {rid} has role {row['role']!r}")
         refs.append(Reference(
             id=rid, description=row["description"], value=float(row["value"]),

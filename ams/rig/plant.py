@@ -8,10 +8,13 @@ exactly):
 * ``compliance`` -- a torsional spring-damper between the motor (with the spring
   rotor, which sits on the motor side) and the crank: unmodelled flexibility. Adds
   the crank angle and speed as states.
-* ``coulomb`` -- dry friction on the crank axle beyond the viscous terms of
-  Table 1, smoothed as ``T_c tanh(omega / omega_c)``.
+* ``coulomb`` -- friction beyond the viscous terms of Table 1: dry friction on the
+  crank axle, ``T_c tanh(omega / omega_c)``, and on the rocker axle, ``T_l r
+  tanh(r omega / omega_c)`` through the transmission ratio r, and the viscous
+  coefficients of Table 1 scaled by ``viscous_scale``.
 * ``amplitude_spread`` -- the two units' amplitudes of Eq. 13 off by a few per cent
-  (one unit stronger, the other weaker).
+  (one unit stronger, the other weaker), and each unit's angle off its setting by
+  ``phase_error``.
 * ``theta_offset`` -- the true theta_init a little off pi.
 * ``ripple`` -- motor torque ripple ``a sin(n theta_motor)`` (cogging, position
   locked) plus white torque noise of standard deviation ``noise_std`` per sample.
@@ -52,7 +55,7 @@ from .model_link import EXPERIMENT_THETA_INIT, linkage_config
 
 MISMATCH_NAMES = ("compliance", "coulomb", "amplitude_spread", "theta_offset", "ripple")
 #: Length of the plant's parameter vector (see :func:`plant_parameters`).
-N_PARAMS = 13
+N_PARAMS = 15
 ORDERS = tuple(j * PROTOTYPE_NPP for j in (1, 2))
 
 
@@ -72,7 +75,10 @@ class Mismatches:
     coupling_damping: float = 0.5
     coulomb_torque: float = 0.2
     coulomb_speed: float = 0.5
+    load_coulomb_torque: float = 0.0
+    viscous_scale: float = 1.0
     unit_scale: tuple[float, float] = (1.05, 0.98)
+    phase_error: tuple[float, float] = (0.0, 0.0)
     theta_init_error: float = 0.03
     ripple_amplitude: float = 0.15
     ripple_order: int = 12
@@ -82,11 +88,13 @@ class Mismatches:
     def __post_init__(self) -> None:
         for name in MISMATCH_NAMES:
             check_bool(name, getattr(self, name))
-        for name in ("stiffness", "coulomb_speed"):
+        for name in ("stiffness", "coulomb_speed", "viscous_scale"):
             check_number(name, getattr(self, name))
-        for name in ("coupling_damping", "coulomb_torque", "ripple_amplitude", "noise_std"):
+        for name in ("coupling_damping", "coulomb_torque", "load_coulomb_torque",
+                     "ripple_amplitude", "noise_std"):
             check_number(name, getattr(self, name), allow_zero=True)
         check_vector("unit_scale", self.unit_scale, size=2)
+        check_vector("phase_error (rad)", self.phase_error, size=2, bound=0.5)
         check_number("theta_init_error (rad)", self.theta_init_error, positive=False)
         check_integer("ripple_order", self.ripple_order, low=1, high=MAX_ORDER)
         check_integer("seed", self.seed, low=0, high=2**63)
@@ -124,22 +132,25 @@ ALL_MISMATCHES = Mismatches(compliance=True, coulomb=True, amplitude_spread=True
 
 def plant_parameters(design: tuple[float, float], mismatches: Mismatches,
                      theta_init: float = EXPERIMENT_THETA_INIT) -> np.ndarray:
-    """The plant's parameter vector (13,): unit angles phi1, phi2 (rad); amplitudes
-    (A2, A4) of unit 1 and of unit 2 (N m, Eq. 13); true theta_init (rad); Coulomb
-    torque (N m) and smoothing speed (rad/s); ripple amplitude (N m) and order;
-    coupling stiffness (N m/rad) and damping (N m s/rad)."""
+    """The plant's parameter vector (15,): unit angles phi1, phi2 (rad, with their
+    setting errors); amplitudes (A2, A4) of unit 1 and of unit 2 (N m, Eq. 13); true
+    theta_init (rad); crank Coulomb torque (N m) and smoothing speed (rad/s); ripple
+    amplitude (N m) and order; coupling stiffness (N m/rad) and damping (N m s/rad);
+    rocker Coulomb torque (N m); factor on Table 1's viscous coefficients (-)."""
     phases = check_vector("design (rad)", design, size=2)
     check_instance("mismatches", mismatches, Mismatches)
     check_number("theta_init (rad)", theta_init, positive=False)
     m = mismatches
     a2, a4 = PROTOTYPE_AMPLITUDES
     s1, s2 = m.unit_scale if m.amplitude_spread else (1.0, 1.0)
+    e1, e2 = m.phase_error if m.amplitude_spread else (0.0, 0.0)
     return np.array([
-        float(phases[0]), float(phases[1]), a2 * s1, a4 * s1, a2 * s2, a4 * s2,
+        float(phases[0]) + e1, float(phases[1]) + e2, a2 * s1, a4 * s1, a2 * s2, a4 * s2,
         theta_init + (m.theta_init_error if m.theta_offset else 0.0),
         m.coulomb_torque if m.coulomb else 0.0, m.coulomb_speed,
         m.ripple_amplitude if m.ripple else 0.0, float(m.ripple_order),
-        m.stiffness, m.coupling_damping])
+        m.stiffness, m.coupling_damping, m.load_coulomb_torque if m.coulomb else 0.0,
+        m.viscous_scale if m.coulomb else 1.0])
 
 
 def spring_torque(theta: Any, par: Any) -> Any:
@@ -169,10 +180,14 @@ def _crank_terms(theta: Any, omega: Any, par: Any, setup: Setup) -> tuple:
                             theta_init=par[6])
 
 
-def _viscous_power(theta: Any, omega: Any, par: Any, setup: Setup) -> Any:
+def _ratio(theta: Any, par: Any, setup: Setup) -> Any:
     cfg = linkage_config()
-    r = lk.transmission_ratio(drivetrain.linkage_angle(theta, cfg, par[6]), setup.linkage,
-                              cfg.branch)
+    return lk.transmission_ratio(drivetrain.linkage_angle(theta, cfg, par[6]), setup.linkage,
+                                 cfg.branch)
+
+
+def _viscous_power(theta: Any, omega: Any, par: Any, setup: Setup) -> Any:
+    r = _ratio(theta, par, setup)
     return (setup.linkage.crank_damping + setup.load.damping * r * r) * omega * omega
 
 
@@ -191,7 +206,11 @@ def plant_rhs(compliance: bool, setup: Setup | None = None) -> ca.Function:
     else:
         th_c, w_c = th_m, w_m
     mass, q = _crank_terms(th_c, w_c, par, s)
-    coulomb = par[7] * ca.tanh(w_c / par[8])
+    r = _ratio(th_c, par, s)
+    # dry friction of both axles, and the viscous torque beyond Table 1's (factor par[14])
+    damping = s.linkage.crank_damping + s.load.damping * r * r
+    coulomb = (par[7] * ca.tanh(w_c / par[8]) + par[13] * r * ca.tanh(r * w_c / par[8])
+               + (par[14] - 1) * damping * w_c)
     loss = _viscous_power(th_c, w_c, par, s) + coulomb * w_c
     if compliance:
         coupling = par[11] * (th_m - th_c) + par[12] * (w_m - w_c)

@@ -8,7 +8,7 @@ modules it depends on; the book and the scorecard read them through these functi
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from tqdm import tqdm
@@ -249,25 +249,40 @@ def sensitivity(recompute: bool = False, progress: bool = False) -> SensitivityT
 
 @dataclass
 class Reproduction:
-    """The rig with every mismatch off, driven by the OCP torque alone (no feedback),
-    against the OCP: RMS speed deviation (fraction of the mean speed) and relative
-    energy difference of Eq. 9 (rows: minimal spring, co-design; columns: speeds)."""
+    """The rig with every mismatch off against the OCP (rows: minimal spring, co-design;
+    columns: speeds). Open loop (the OCP torque alone): RMS speed deviation (fraction
+    of the mean speed) and relative energy difference of Eq. 9. Closed loop (the OCP
+    case and OCP + AMS, PI on, an ideal encoder): relative differences of the measured
+    RMS torque and of the Eq. 9 energy from the OCP's."""
 
     rpm: np.ndarray
     speed_rms: np.ndarray
     energy_error: np.ndarray
+    closed_rms_error: np.ndarray
+    closed_energy_error: np.ndarray
+
+
+#: An ideal encoder for the closed-loop reproduction: 2^30 counts, speed filter just
+#: below the Nyquist frequency of the 4 kHz loop (Hz).
+IDEAL_CPR = 2**30
+IDEAL_CUTOFF = 1900.0
 
 
 def reproduction(recompute: bool = False) -> Reproduction:
     """Mismatches off reproduce the OCP trajectories (cached)."""
     settings = rig_settings(NO_MISMATCHES)
+    ideal = replace(settings, cpr=IDEAL_CPR, cutoff=IDEAL_CUTOFF)
 
     def compute() -> Reproduction:
         rms = np.zeros((2, len(EXPERIMENT_RPMS)))
         err = np.zeros_like(rms)
+        c_rms, c_energy = np.zeros_like(rms), np.zeros_like(rms)
         for j, rpm in enumerate(EXPERIMENT_RPMS):
             pair = ocp_pair(rpm)
             for row, o in enumerate(pair):
+                closed, _ = experiment.run_case(CASES[1 + 2 * row], *pair, ideal)
+                c_rms[row, j] = abs(closed.rms / o.rms - 1)
+                c_energy[row, j] = abs(closed.energy / o.energy - 1)
                 inputs = experiment.case_inputs(CASES[1 + 2 * row], *pair, settings)
                 r = run.run_rig(inputs.reference, inputs.feedforward, inputs.design, settings,
                                 feedback=False)
@@ -278,9 +293,10 @@ def reproduction(recompute: bool = False) -> Reproduction:
                 e = metrics.energy(r.feedforward, r.omega_true[:-1], settings.sample_time,
                                    s.motor.resistance, s.motor.torque_constant)
                 err[row, j] = abs(e.total / o.energy - 1)
-        return Reproduction(np.array(EXPERIMENT_RPMS), rms, err)
+        return Reproduction(np.array(EXPERIMENT_RPMS), rms, err, c_rms, c_energy)
 
-    return cache.get_or_compute("rig_reproduction", compute, {"settings": settings},
+    return cache.get_or_compute("rig_reproduction", compute,
+                                {"settings": settings, "ideal": ideal},
                                 Reproduction, code=RIG_CODE, recompute=recompute)
 
 
@@ -346,6 +362,8 @@ def scorecard_values(recompute: bool = False) -> dict[str, float]:
     rep = reproduction(recompute)
     out["rig.ocp_reproduction_speed_rms"] = float(np.max(rep.speed_rms))
     out["rig.ocp_reproduction_energy"] = float(np.max(rep.energy_error))
+    out["rig.closed_loop_reproduction_rms"] = float(np.max(rep.closed_rms_error))
+    out["rig.closed_loop_reproduction_energy"] = float(np.max(rep.closed_energy_error))
     return out
 
 
