@@ -10,9 +10,8 @@ links to its chapter only when its status is not ``"not yet"``.
 from __future__ import annotations
 
 import importlib
+import pkgutil
 from dataclasses import dataclass
-
-from . import scorecard
 
 #: The allowed statuses.
 STATUSES = ("reproduced", "partly", "not yet", "not applicable")
@@ -128,11 +127,13 @@ OFF_REASONS: dict[str, tuple[str, str]] = {
 def off_reason(row_id: str) -> tuple[str, str] | None:
     """The reason and section label of an ``off`` row, or None if none is recorded: from
     :data:`OFF_REASONS`, else from a results module's ``off_reasons()`` (reasons computed
-    by a study; the modules are found by name at run time, as the scorecard finds them)."""
+    by a study; the modules are found by name at run time, as the scorecard finds its
+    chapter modules)."""
     if row_id in OFF_REASONS:
         return OFF_REASONS[row_id]
-    for name in scorecard.result_modules():
-        module = importlib.import_module(name)
+    results = importlib.import_module("ams.results")
+    for info in pkgutil.walk_packages(results.__path__, prefix=f"{results.__name__}."):
+        module = importlib.import_module(info.name)
         if hasattr(module, "off_reasons"):
             found = module.off_reasons().get(row_id)
             if found is not None:

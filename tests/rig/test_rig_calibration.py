@@ -122,3 +122,39 @@ def test_leave_one_out_of_two_equal_measurements() -> None:
     np.testing.assert_allclose(out, [2.0, -2.0], atol=1e-5)
     clipped = calibration.loo(np.array([[1.0], [1.0]]), resid, z, z, weight=1e-6)
     np.testing.assert_allclose(clipped, [1.5, -1.5], atol=1e-5)
+
+
+def test_calibrated_rows_declare_their_role(tmp_path) -> None:
+    from ams.repro import scorecard
+
+    refs = {r.id: r for r in scorecard.references()}
+    cal = [r for rid, r in refs.items() if rid.startswith("experiment.calibrated.")]
+    assert {r.role for r in cal} == {"calibration", "prediction"}
+    assert sorted(r.id.split(".", 2)[2] for r in cal if r.role == "calibration") == sorted(
+        ("benchmark_peak_torque", "energy_saving_low", "energy_saving_high"))
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[x]\ndescription = "d"\nvalue = 1.0\nunit = "-"\nsource = "s"\n'
+                   'tol_kind = "abs"\ntol = 0.1\nwhy = "w"\nrole = "fitted"\n')
+    with pytest.raises(ValueError, match="role"):
+        scorecard.load_references(bad, "paper")
+
+
+@pytest.mark.results
+def test_cached_calibration_is_consistent_with_the_study() -> None:
+    """At nominal the uncertain rig is the uncalibrated rig (same ranges and peak as the
+    cached study); the fit stays within the physical ranges; the calibration statements
+    come closer to the paper than at nominal."""
+    from ams.results import rig as results
+    from ams.results.rig import calibrated
+
+    c = calibrated.study()
+    ranges = results.ranges(results.study())
+    at = dict(zip(c.keys, c.at_nominal, strict=True))
+    assert at["vs_ocp.energy_reduction_min"] == pytest.approx(ranges["ocp.energy"][0], abs=1e-9)
+    assert at["vs_benchmark.rms_reduction_max"] == pytest.approx(ranges["benchmark.rms"][1],
+                                                                 abs=1e-9)
+    assert np.all(c.low <= c.fitted) and np.all(c.fitted <= c.high)
+    i = c.calibrated
+    assert np.sum(((c.at_fit[i] - c.paper[i]) / c.tol[i]) ** 2) < np.sum(
+        ((c.at_nominal[i] - c.paper[i]) / c.tol[i]) ** 2)
+    assert np.all((c.std_ratio > 0) & (c.std_ratio <= 1 + 1e-9))

@@ -1,13 +1,11 @@
 """Results of the calibration section of the experimental-validation chapter: the
 uncertain rig (:mod:`ams.rig.uncertain`) fitted on three of the paper's Sec. 5
 statements and predicting the others (:mod:`ams.rig.calibration`), its scorecard rows
-(``experiment.calibrated.*``, role calibration or prediction), the qualitative
-statements of Sec. 5.2 on the uncalibrated rig, and the reasons of the rig's ``off``
-rows, computed from the study."""
+(``experiment.calibrated.*``, role calibration or prediction) and the qualitative
+statements of Sec. 5.2 on the uncalibrated rig (the reasons of the rows that are off:
+:mod:`ams.results.rig.explain`)."""
 
 from __future__ import annotations
-
-from functools import cache as memo
 
 import numpy as np
 
@@ -62,62 +60,6 @@ def study(recompute: bool = False, progress: bool = False) -> calibration.Calibr
     return cache.get_or_compute("rig_calibration", compute, inputs, calibration.Calibration,
                                 code=(*CODE, uncertain, calibration, preset),
                                 recompute=recompute)
-
-
-def reach(c: calibration.Calibration, key: str) -> tuple[float, float, str]:
-    """Linearised reach of the fitted rig towards the paper's value of ``key``: the
-    change needed (paper - fit), the largest change all parameters together can make in
-    that direction within their ranges (Jacobian at the fit), and the parameter that
-    contributes most."""
-    i = c.keys.index(key)
-    need = float(c.paper[i] - c.at_fit[i])
-    z = (c.fitted - c.low) / (c.high - c.low)
-    row = c.jac_fit[i]
-    room = np.where(row * need > 0, 1.0 - z, z)
-    parts = np.abs(row) * room
-    return need, float(np.sum(parts)), c.names[int(np.argmax(parts))]
-
-
-def _fmt(x: float) -> str:
-    return f"{x:.3g}"
-
-
-def off_reasons() -> dict[str, tuple[str, str]]:
-    """Why each rig row that is off is off, from the calibration study: row id ->
-    (reason, section label)."""
-    return _reasons()
-
-
-@memo
-def _reasons() -> dict[str, tuple[str, str]]:
-    try:
-        c = study()
-    except cache.StaleResult:
-        return {}
-    refs = {r.id: r for r in scorecard.references()}
-    out = {}
-    for i, key in enumerate(c.keys):
-        cal_id = PREFIX + key
-        need, can, top = reach(c, key)
-        ref = refs[cal_id]
-        cal_ok = scorecard.status(ref, float(c.at_fit[i])) == "ok"
-        if can < abs(need):
-            why = (f"no physical setting reaches it: every parameter at its helpful bound "
-                   f"moves it by {_fmt(can)} of the {_fmt(abs(need))} {ref.unit} needed "
-                   f"(linearised; mostly {top})")
-        else:
-            why = (f"within the parameters' reach ({_fmt(can)} {ref.unit} for "
-                   f"{_fmt(abs(need))} needed, mostly {top}), not at the setting that "
-                   "explains the calibration statements")
-        out[cal_id] = (why, "rig-calibration")
-        un_id = uncalibrated_row(key)
-        if un_id in refs:
-            fit = (f"the rig calibrated on the benchmark's saturation and the two savings "
-                   f"gives {_fmt(float(c.at_fit[i]))}")
-            out[un_id] = (f"nominal rig (15 Hz speed loop, Table 1 resistance); {fit}"
-                          + (" (within tolerance)" if cal_ok else f"; still off: {why}"),
-                          "rig-calibration")
-    return out
 
 
 def scorecard_values(recompute: bool = False) -> dict[str, float]:
