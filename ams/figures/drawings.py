@@ -174,7 +174,7 @@ def rig_traces(traces: dict, names: list[str]) -> plt.Figure:
     ``ams.results.rig.trace``): reference and measured speed (rad/s) with the bounds
     for each case, measured torque (N m) and cumulative Eq. 9 energies (J) of the
     benchmark and OCP + AMS, against time (s)."""
-    fig, axes = plt.subplots(3, 2, figsize=(7.0, 8.0), sharex=True, layout="constrained")
+    fig, axes = plt.subplots(3, 2, figsize=(6.8, 8.0), sharex=True, layout="constrained")
     for ax, name in zip(axes[:2].ravel(), names, strict=True):
         tr = traces[name]
         t = tr.time[:-1]
