@@ -54,8 +54,9 @@ def _run_rigs(xs: list[np.ndarray], pair: tuple[OcpResult, OcpResult]) -> list[n
 
 
 class Evaluator:
-    """Runs the experiment on rigs of parameters ``z`` (scaled), in parallel over rigs
-    and speeds, remembering every rig it ran: ``statements(z)`` -> dict."""
+    """Runs the experiment on rigs of parameters ``z`` (fraction of each range), in
+    parallel over speeds, remembering every rig it ran: :meth:`many` -> the statements
+    of :func:`ams.rig.uncertain.statements` (their SI units)."""
 
     def __init__(self, pairs: list[tuple[OcpResult, OcpResult]], rpm: np.ndarray,
                  preset_energy: float, n_jobs: int = 2) -> None:
@@ -97,10 +98,11 @@ class Evaluator:
 
 @dataclass
 class Calibration:
-    """The calibration: statement ``keys`` (all), which were fitted (``calibrated``,
-    bool per key), paper values and tolerances per key; parameter ``names``, which were
-    fitted (``fitted_mask``), nominal and fitted values and bounds; statements at
-    nominal and at the fit; the Jacobians (keys x parameters, per full range) at
+    """The calibration (SI units: each statement in its unit, each parameter in that of
+    :data:`ams.rig.uncertain.PARAMETERS`): statement ``keys`` (all), which were fitted
+    (``calibrated``, bool per key), paper values and tolerances per key; parameter
+    ``names``, which were fitted (``fitted_mask``), nominal and fitted values and
+    bounds; statements at nominal and at the fit; the Jacobians (keys x parameters, per full range) at
     nominal and at the fit (the parameters not fitted: their nominal columns); the
     singular values of the weighted calibration Jacobian of the fitted parameters; the
     posterior / prior standard deviation per parameter at nominal (of the calibration
@@ -133,8 +135,9 @@ class Calibration:
 
 
 def std_ratio(jac: np.ndarray, weight: float = PRIOR_WEIGHT) -> np.ndarray:
-    """Posterior over prior standard deviation per parameter of the linearised problem
-    with weighted Jacobian ``jac`` (rows in tolerances, columns per full range)."""
+    """Posterior over prior standard deviation per parameter (dimensionless) of the
+    linearised problem with weighted Jacobian ``jac`` (rows in tolerances, columns per
+    full range)."""
     n = jac.shape[1]
     cov = np.linalg.inv(jac.T @ jac + weight**2 * np.eye(n))
     return np.sqrt(np.diag(cov)) * weight

@@ -44,8 +44,8 @@ from .run import DEFAULT_BANDWIDTH, NOMINAL_INERTIA, RigSettings
 
 @dataclass(frozen=True)
 class Parameter:
-    """One physical parameter of the uncertain rig: nominal value, bounds, unit, and
-    where the range comes from."""
+    """One physical parameter of the uncertain rig: nominal value and bounds (in
+    ``unit``, SI: Hz, N m, rad, or (-) for a factor), and where the range comes from."""
 
     name: str
     nominal: float
@@ -80,8 +80,8 @@ HIGH = np.array([p.high for p in PARAMETERS])
 
 
 def check_parameters(values: object) -> np.ndarray:
-    """``values`` (one per :data:`PARAMETERS`) as an array, ``ValueError`` naming the
-    first outside its physical range."""
+    """``values`` (one per :data:`PARAMETERS`, in their SI units) as an array,
+    ``ValueError`` naming the first outside its physical range."""
     x = check_vector("rig parameters", values, size=len(PARAMETERS))
     for p, v in zip(PARAMETERS, x, strict=True):
         if not p.low - 1e-12 <= v <= p.high + 1e-12:
@@ -91,7 +91,8 @@ def check_parameters(values: object) -> np.ndarray:
 
 
 def rig_settings(values: np.ndarray) -> RigSettings:
-    """The rig of parameters ``values`` (checked by :func:`check_parameters`)."""
+    """The rig of parameters ``values`` (SI units of :data:`PARAMETERS`, checked by
+    :func:`check_parameters`)."""
     v = dict(zip(NAMES, np.asarray(values, dtype=float).tolist(), strict=True))
     m = replace(ALL_MISMATCHES, coulomb_torque=v["coulomb_motor"],
                 load_coulomb_torque=v["coulomb_load"], viscous_scale=v["viscous"],

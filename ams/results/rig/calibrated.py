@@ -35,7 +35,8 @@ def _abs_tol(ref: scorecard.Reference) -> float:
 
 
 def targets() -> dict[str, tuple[float, float]]:
-    """Statement key -> (paper value, tolerance in its unit; inf for a qualitative one),
+    """Statement key -> (paper value, tolerance; both in the row's unit, N m, J, s, % or
+    pp; inf for a qualitative one),
     from the ``experiment.calibrated.*`` rows of data/paper_values.toml."""
     return {r.id.removeprefix(PREFIX): (r.value, _abs_tol(r))
             for r in scorecard.references() if r.id.startswith(PREFIX)}
