@@ -102,13 +102,13 @@ class Calibration:
     :data:`ams.rig.uncertain.PARAMETERS`): statement ``keys`` (all), which were fitted
     (``calibrated``, bool per key), paper values and tolerances per key; parameter
     ``names``, which were fitted (``fitted_mask``), nominal and fitted values and
-    bounds; statements at nominal and at the fit; the Jacobians (keys x parameters, per full range) at
-    nominal and at the fit (the parameters not fitted: their nominal columns); the
-    singular values of the weighted calibration Jacobian of the fitted parameters; the
-    posterior / prior standard deviation per parameter at nominal (of the calibration
-    set, and of every quantitative statement); the
-    leave-one-out predictions and their errors (in tolerances) per calibration
-    statement; the least-squares cost, iterations and rig runs."""
+    bounds; statements at nominal and at the fit; the Jacobians (keys x parameters, per
+    full range) at nominal and at the fit (the parameters not fitted: their nominal
+    columns); the singular values of the weighted calibration Jacobian of the fitted
+    parameters; the posterior / prior standard deviation per parameter at nominal (of
+    the calibration set, and of every quantitative statement); the leave-one-out
+    predictions and their errors (in tolerances) per calibration statement; the least-
+    squares cost, iterations and rig runs."""
 
     keys: list
     calibrated: np.ndarray
