@@ -2,13 +2,20 @@
 see as broken. Usage: ``python book/check_pages.py book/_build/html``.
 
 Chromium (Debian's package, ``/usr/bin/chromium``) is driven through its DevTools protocol
-over a websocket; nothing is downloaded. Per page it fails on: a JavaScript exception or
-console error (including resources that fail to load), a MathJax error or raw TeX left in
-the text, a Markdown table left as pipe text, an element wider than the content column
-(or a scroll bar inside it), a missing image, a broken internal link or anchor, an error
-or traceback in an output cell. It saves a screenshot of the top of each page and one of
-the whole opening page (half scale; every page with ``--full``) under
-``book/_build/screenshots/``.
+over a websocket; nothing is downloaded. Every page is checked (the opening page, the
+index pages and the search page included), and so is any single HTML file given instead
+of a directory (the design report of ``python -m ams design``). Per page it fails on: a
+JavaScript exception or console error (including resources that fail to load); a MathJax
+error, or raw TeX (any ``\\name`` or ``$``) in the text or inside typeset math; inline or
+display math wider than the content column; a Markdown table left as pipe text, a table
+row with fewer cells than its header, or a source table row with more cells than its
+header (text the renderer drops); a figure output that is text (``<Figure size ...>``) or
+a figure without an image; an image more than 7 in wide at its own dpi, or missing; any
+other element wider than the content column (or a scroll bar inside it); a broken
+internal link or anchor; an error or traceback in an output cell. It saves a screenshot
+of the top of each page and one of the whole opening page (half scale; every page with
+``--full``) under ``screenshots/`` beside the checked directory (``--shots DIR`` to
+choose).
 """
 
 from __future__ import annotations
@@ -17,6 +24,7 @@ import base64
 import json
 import re
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -28,6 +36,10 @@ import websocket
 
 WIDTH, HEIGHT = 1280, 900
 TIMEOUT = 30.0
+#: The widest figure a page may show (in inches at the image's own dpi).
+MAX_FIGURE_INCHES = 7.0
+#: The dpi assumed for an image that does not record one (a CSS pixel).
+DEFAULT_DPI = 96.0
 
 #: Runs in the page; returns a list of problems (strings).
 PAGE_CHECKS = r"""
@@ -48,7 +60,7 @@ PAGE_CHECKS = r"""
       el => out.push('MathJax error: ' + snippet(el)));
   const skip = 'pre, code, script, style, mjx-container, .cell_input, .highlight, textarea';
   const walker = document.createTreeWalker(col, NodeFilter.SHOW_TEXT);
-  const tex = /\$[^$\s][^$]*\$|\\\(|\\\[|\\begin\{|\\frac|\\mathrm|\\text\{/;
+  const tex = /\\[A-Za-z]+|\\[()[\]{}]|\$/;
   const pipe = /\|\s*-{3,}\s*\||^\s*\|.*\|.*\|\s*$/m;
   for (let n = walker.nextNode(); n; n = walker.nextNode()) {
     const p = n.parentElement;
@@ -57,6 +69,48 @@ PAGE_CHECKS = r"""
     if (tex.test(t)) out.push('raw TeX: ' + t.trim().slice(0, 80));
     if (pipe.test(t)) out.push('pipe-text table: ' + t.trim().slice(0, 80));
   }
+  // typeset math: wider than the column, or raw TeX inside it (an \\name or a $ that
+  // MathJax showed as text)
+  col.querySelectorAll('mjx-container').forEach(el => {
+    if (!visible(el)) return;
+    const r = el.getBoundingClientRect();
+    const kind = el.getAttribute('display') === 'true' ? 'display' : 'inline';
+    if (r.right > c.right + 2 || r.left < c.left - 2) {
+      out.push(`${kind} math wider than the column (right edge ${Math.round(r.right)} > ` +
+               `${Math.round(c.right)} px): ` +
+               snippet(el.querySelector("mjx-assistive-mml") || el));
+    }
+    const mml = el.querySelector('mjx-assistive-mml');
+    const text = (mml || el).textContent || '';
+    if (/\\[A-Za-z]+|\$/.test(text)) {
+      out.push(`raw TeX inside ${kind} math: ` + text.trim().slice(0, 80));
+    }
+  });
+  // figures: an output that is the text of a figure object, or a figure with no image
+  col.querySelectorAll('.cell_output .output, .cell_output pre').forEach(el => {
+    const t = (el.textContent || '').trim();
+    if (/^<(Figure size [\d.]+x[\d.]+ with \d+ Axes|matplotlib\.[\w.]+ object at|Axes: )/.test(t)) {
+      out.push('figure shown as text: ' + t.slice(0, 80));
+    }
+  });
+  col.querySelectorAll('figure').forEach(el => {
+    if (!el.querySelector('img, svg, canvas, object, video')) {
+      out.push('figure without an image: ' + snippet(el));
+    }
+  });
+  // tables: every body row has as many cells as the header
+  col.querySelectorAll('table').forEach(t => {
+    const rows = Array.from(t.rows);
+    if (!rows.length) return;
+    const span = tr => Array.from(tr.cells).reduce((n, td) => n + (td.colSpan || 1), 0);
+    const head = t.tHead && t.tHead.rows.length ? t.tHead.rows[t.tHead.rows.length - 1] : rows[0];
+    const n = span(head);
+    rows.forEach(tr => {
+      if (tr !== head && tr.parentElement !== t.tHead && span(tr) < n) {
+        out.push(`table row with ${span(tr)} of the header's ${n} cells: ` + snippet(tr));
+      }
+    });
+  });
   // wider than the column, or scrolling inside it
   col.querySelectorAll('table, img, mjx-container[display="true"], pre, .cell_output, ' +
                        '.pst-scrollable-table-container, figure, .admonition').forEach(el => {
@@ -72,8 +126,10 @@ PAGE_CHECKS = r"""
     }
   });
   // images
+  const images = [];
   col.querySelectorAll('img').forEach(el => {
     if (!el.complete || el.naturalWidth === 0) out.push('missing image: ' + el.getAttribute('src'));
+    else images.push({src: el.currentSrc || el.src, width: el.naturalWidth});
   });
   // error outputs
   col.querySelectorAll('.output.error, .output.traceback, .output.stderr, .cell_output .stderr')
@@ -84,7 +140,8 @@ PAGE_CHECKS = r"""
     }
   });
   const links = Array.from(document.querySelectorAll('a[href]')).map(a => a.href);
-  return {problems: out, links: links, height: document.documentElement.scrollHeight};
+  return {problems: out, links: links, images: images,
+          height: document.documentElement.scrollHeight};
 })()
 """
 
@@ -175,6 +232,108 @@ def check_link(url: str, root: Path, ids: dict[Path, set[str]]) -> str | None:
     return None
 
 
+def png_width_dpi(data: bytes) -> tuple[int, float] | None:
+    """Pixel width and dpi of a PNG (dpi from its ``pHYs`` chunk, else
+    :data:`DEFAULT_DPI`); None if ``data`` is not a PNG."""
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        return None
+    width = struct.unpack(">I", data[16:20])[0]
+    pos = data.find(b"pHYs", 8)
+    if pos > 0:
+        ppu_x, _, unit = struct.unpack(">IIB", data[pos + 4:pos + 13])
+        if unit == 1 and ppu_x:  # pixels per metre
+            return width, ppu_x * 0.0254
+    return width, DEFAULT_DPI
+
+
+def image_bytes(src: str) -> bytes | None:
+    """The bytes of an image ``src`` (a ``file:`` URL or a base64 ``data:`` URL)."""
+    parts = urllib.parse.urlsplit(src)
+    if parts.scheme == "file":
+        path = Path(urllib.parse.unquote(parts.path))
+        return path.read_bytes() if path.is_file() else None
+    if parts.scheme == "data" and ";base64," in src:
+        return base64.b64decode(src.split(";base64,", 1)[1])
+    return None
+
+
+def wide_images(images: list[dict]) -> list[str]:
+    """Images wider than :data:`MAX_FIGURE_INCHES` at their own dpi (their fonts shrink
+    on the page)."""
+    out = []
+    for im in images:
+        data = image_bytes(im["src"])
+        size = png_width_dpi(data) if data else None
+        if size and size[0] / size[1] > MAX_FIGURE_INCHES + 0.01:
+            name = im["src"][:60] if im["src"].startswith("data:") else Path(
+                urllib.parse.unquote(urllib.parse.urlsplit(im["src"]).path)).name
+            out.append(f"image {size[0] / size[1]:.2f} in wide at {size[1]:.0f} dpi "
+                       f"(at most {MAX_FIGURE_INCHES:g} in): {name}")
+    return out
+
+
+_DELIMITER = re.compile(r"^\s*\|?\s*:?-{3,}:?\s*(\|\s*:?-{3,}:?\s*)*\|?\s*$")
+
+
+def _cells(line: str) -> list[str]:
+    """The cells of a Markdown table row, split the way GFM tables split them: at every
+    ``|`` not escaped by a backslash (also inside code spans and math)."""
+    line = line.strip()
+    line = line[1:] if line.startswith("|") else line
+    line = line[:-1] if line.endswith("|") and not line.endswith("\\|") else line
+    return [c.strip() for c in re.split(r"(?<!\\)\|", line)]
+
+
+def source_table_problems(markdown: str) -> list[str]:
+    """Rows of the Markdown tables in ``markdown`` (outside code fences) that have more
+    cells than their header: the renderer drops the extra cells, and their text with
+    them (an unescaped ``|`` inside a cell, such as ``|φ2 − φ1|``)."""
+    out, fence = [], ""
+    lines = markdown.splitlines()
+    n_head = 0
+    for i, line in enumerate(lines):
+        stripped = line.strip()
+        if stripped.startswith(("```", "~~~")):
+            mark = stripped[:3]
+            fence = "" if fence == mark else (fence or mark)
+            n_head = 0
+            continue
+        if fence:
+            continue
+        if i + 1 < len(lines) and "|" in line and _DELIMITER.match(lines[i + 1]) \
+                and not _DELIMITER.match(line):
+            n_head = len(_cells(line))
+        elif n_head and _DELIMITER.match(line):
+            continue
+        elif n_head and stripped.startswith("|"):
+            cells = _cells(line)
+            if len(cells) > n_head:
+                lost = " | ".join(c for c in cells[n_head:] if c)
+                out.append(f"table row with {len(cells)} cells under a {n_head}-cell header "
+                           f"(dropped: {lost[:60]!r}): {stripped[:80]}")
+        else:
+            n_head = 0
+    return out
+
+
+def page_sources(page: Path, root: Path) -> list[str]:
+    """The Markdown behind a built page: its source (``_sources/<page>.md``) and the
+    Markdown outputs of its executed notebook (``../jupyter_execute/<page>.ipynb``)."""
+    stem = page.relative_to(root).with_suffix("")
+    texts = []
+    src = root / "_sources" / f"{stem}.md"
+    if src.is_file():
+        texts.append(src.read_text(errors="replace"))
+    nb = root.parent / "jupyter_execute" / f"{stem}.ipynb"
+    if nb.is_file():
+        for cell in json.loads(nb.read_text()).get("cells", []):
+            for output in cell.get("outputs", []):
+                text = output.get("data", {}).get("text/markdown")
+                if text:
+                    texts.append("".join(text) if isinstance(text, list) else text)
+    return texts
+
+
 def check_page(browser: Browser, page: Path, root: Path, shots: Path,
                ids: dict[Path, set[str]], full_page: bool = False) -> list[str]:
     """Load one page, wait for MathJax, run the checks, take the screenshot of its top
@@ -210,6 +369,9 @@ def check_page(browser: Browser, page: Path, root: Path, shots: Path,
         bad = check_link(link, root, ids)
         if bad:
             problems.append(bad)
+    problems += wide_images(value.get("images", []) if isinstance(value, dict) else [])
+    for text in page_sources(page, root):
+        problems += source_table_problems(text)
     name = page.relative_to(root).with_suffix("").as_posix().replace("/", "_")
     top = browser.call("Page.captureScreenshot", session, format="png")
     (shots / f"{name}.png").write_bytes(base64.b64decode(top["data"]))
@@ -225,30 +387,40 @@ def check_page(browser: Browser, page: Path, root: Path, shots: Path,
 
 
 def pages(root: Path) -> list[Path]:
-    """The book's content pages (not Sphinx's search and index pages)."""
-    skip = {"search.html", "genindex.html", "py-modindex.html", "index.html"}  # index: redirect
-    return sorted(p for p in root.glob("*.html") if p.name not in skip)
+    """Every page of the built book: the chapters, the opening page, the redirecting
+    ``index.html``, the index pages and the search page."""
+    return sorted(root.glob("*.html"))
 
 
 def main(argv: list[str]) -> int:
-    """Check every page under ``argv[0]`` (the built HTML); 1 if any problem. ``--full``:
-    whole-page screenshots of every page (by default only of the opening page)."""
+    """Check every page under ``argv[0]`` (the built HTML, or one HTML file); 1 if any
+    problem. ``--full``: whole-page screenshots of every page (by default only of the
+    opening page and of a single file); ``--shots DIR``: where screenshots go."""
     full = "--full" in argv
     argv = [a for a in argv if a != "--full"]
-    root = Path(argv[0] if argv else "book/_build/html").resolve()
-    if not (root / "index.html").exists():
-        raise SystemExit(f"no built book at {root}: run make book")
-    shots = root.parent / "screenshots"
-    shots.mkdir(exist_ok=True)
+    shots_dir = None
+    if "--shots" in argv:
+        k = argv.index("--shots")
+        shots_dir = Path(argv[k + 1])
+        del argv[k:k + 2]
+    target = Path(argv[0] if argv else "book/_build/html").resolve()
+    if target.is_file():
+        root, todo = target.parent, [target]
+    elif (target / "index.html").exists():
+        root, todo = target, pages(target)
+    else:
+        raise SystemExit(f"no built book at {target}: run make book")
+    shots = shots_dir or (root.parent / "screenshots" if target.is_dir() else root / "screenshots")
+    shots.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
     browser = Browser()
     ids: dict[Path, set[str]] = {}
     failed = 0
     try:
-        for page in pages(root):
+        for page in todo:
             t1 = time.time()
             problems = check_page(browser, page, root, shots, ids,
-                                  full_page=full or page.name == "intro.html")
+                                  full_page=full or page.name == "intro.html" or len(todo) == 1)
             status = "ok" if not problems else f"{len(problems)} problem(s)"
             print(f"{page.name:28s} {status:14s} {time.time() - t1:5.1f} s")
             for p in problems:
@@ -256,7 +428,8 @@ def main(argv: list[str]) -> int:
             failed += bool(problems)
     finally:
         browser.close()
-    print(f"{len(pages(root))} pages in {time.time() - t0:.1f} s; screenshots in {shots}")
+    print(f"{len(todo)} page(s) in {time.time() - t0:.1f} s; {failed} with problems; "
+          f"screenshots in {shots}")
     return 1 if failed else 0
 
 

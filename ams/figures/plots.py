@@ -65,7 +65,11 @@ def mark_equilibria(ax: plt.Axes, theta: np.ndarray, torque: np.ndarray) -> None
 
 
 def table(rows: Sequence[Sequence], header: Sequence[str]) -> str:
-    """A Markdown table (for ``IPython.display.Markdown``)."""
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(str(x) for x in row) + " |" for row in rows]
+    """A Markdown table (for ``IPython.display.Markdown``); a ``|`` inside a cell is
+    escaped, so it neither splits the row nor drops the cells after it."""
+    def cell(x: object) -> str:
+        return str(x).replace("|", "\\|")
+
+    lines = ["| " + " | ".join(cell(h) for h in header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(cell(x) for x in row) + " |" for row in rows]
     return "\n".join(lines)
