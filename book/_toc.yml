@@ -28,5 +28,6 @@ parts:
       - file: your_machine
   - caption: Reference
     chapters:
+      - file: scorecard
       - file: api
       - file: exec_stats

@@ -130,8 +130,8 @@ def toolchain(ax: plt.Axes, chapters: dict[str, str] | None = None) -> None:
                                     fc="#eef3fb", ec=COLORS["none"], lw=1.2))
         ax.text(x + w / 2, h / 2, text, ha="center", va="center", fontsize=9)
         if chapters and key in chapters:
-            ax.text(x + w / 2, -0.25, chapters[key], ha="center", va="top", fontsize=9,
-                    color="0.35")
+            ax.text(x + w / 2, -0.2, chapters[key], ha="center", va="top", fontsize=9,
+                    color="0.35", linespacing=1.1)
         if i:
             ax.annotate("", (x - 0.05, h / 2), (x - gap + 0.05, h / 2),
                         arrowprops={"arrowstyle": "-|>", "color": "0.3", "lw": 1.4})
@@ -142,7 +142,7 @@ def toolchain(ax: plt.Axes, chapters: dict[str, str] | None = None) -> None:
     ax.annotate("designed spring", (3 * w + 2.5 * gap, h + 0.1), ha="center", fontsize=9,
                 color="0.35")
     ax.set_xlim(-0.2, 4 * w + 3 * gap + 0.2)
-    ax.set_ylim(-0.9, h + 0.6)
+    ax.set_ylim(-1.5 if chapters else -0.9, h + 0.6)
 
 
 def model_blocks(ax: plt.Axes) -> None:

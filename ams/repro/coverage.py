@@ -1,15 +1,24 @@
 # ruff: noqa: E501  (one entry per line, so that flipping a status is a one-line change)
-"""What of the paper the book regenerates: every table, figure and headline number of
-Mrak et al. (2023) -> the chapter that regenerates it -> its status.
+"""What of the paper the book regenerates: every table, figure and quantitative
+statement of Mrak et al. (2023), and every result beyond it -> the chapter that
+regenerates it -> the scorecard rows that check it -> its status.
 
-One line per entry in ``COVERAGE``; the opening page renders it. When a chapter lands,
-flip its entries' status (and give the figure's label): nothing else changes. An entry
-links to its chapter only when its status is not ``"not yet"``.
+One line per entry in ``COVERAGE``; the opening page renders it. An entry's declared
+status is the best it can have; :func:`status` lowers ``reproduced`` to ``partly`` as
+soon as one of its scorecard rows is ``off``, so the opening page cannot call an item
+reproduced that the scorecard contradicts. Counts (:func:`counts`) are over the paper's
+own items; the items in brackets go beyond the paper (:func:`extras`). The paper's
+numbers are never written here: they are read from ``data/paper_values.toml`` through
+the rows. An entry links to its chapter only when its status is not ``"not yet"``.
 """
 
 from __future__ import annotations
 
+import fnmatch
+import re
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 #: The allowed statuses.
 STATUSES = ("reproduced", "partly", "not yet", "not applicable")
@@ -25,14 +34,34 @@ CHAPTER_TITLES = {
     "component_design": "Component design",
     "rig": "Simulated test rig",
     "convex": "Convex sizing",
+    "your_machine": "Your machine",
+    "scorecard": "Scorecard",
 }
+
+#: The stages of the toolchain (the opening page's diagram): key -> the chapters in it.
+STAGES = {
+    "springs": ("springs", "fourier"),
+    "ocp": ("drivetrain", "fixed_spring", "adaptive_spring", "convex"),
+    "fem": ("fem", "component_design"),
+    "rig": ("rig",),
+}
+
+
+class RowLike(Protocol):
+    """What this module reads of a scorecard row (:class:`ams.repro.scorecard.Row`)."""
+
+    id: str
+    status: str
+    kind: str
+    role: str
 
 
 @dataclass(frozen=True)
 class Entry:
-    """One item of the paper: ``item`` ("Table 3", "Fig. 5", or a number), what it shows,
-    the chapter document that regenerates it, the figure/table label there ("" if none),
-    the status (one of ``STATUSES``) and a short note."""
+    """One item of the paper: ``item`` ("Table 3", "Fig. 5", "Sec. 3.3", or "(beyond the
+    paper)"), what it shows, the chapter document that regenerates it, the figure label
+    there ("" if none), the declared status (one of ``STATUSES``), a short note and the
+    scorecard rows that check it (``fnmatch`` patterns of row ids, space separated)."""
 
     item: str
     what: str
@@ -40,13 +69,19 @@ class Entry:
     label: str
     status: str
     note: str
+    rows: str = ""
+
+    @property
+    def extra(self) -> bool:
+        """True for a result beyond the paper."""
+        return self.item.startswith("(")
 
 
-#: (item, what, chapter, label, status, note): one line per entry.
-COVERAGE: tuple[tuple[str, str, str, str, str, str], ...] = (
-    ("Table 1", "setup parameters", "drivetrain", "", "reproduced", "the model's inputs, checked row by row"),
+#: (item, what, chapter, label, declared status, note, scorecard rows): one line per entry.
+COVERAGE: tuple[tuple[str, ...], ...] = (
+    ("Table 1", "setup parameters", "drivetrain", "", "reproduced", "the model's inputs, checked row by row", "table1.*"),
     ("Table 2", "states, inputs, outputs of the DAE", "drivetrain", "", "reproduced", "6/3/1/3, same sizes"),
-    ("Table 3", "torques and energy, 600 RPM", "fixed_spring", "", "partly", "reductions within tolerance; absolute energy low"),
+    ("Table 3", "torques and energy, 600 RPM", "fixed_spring", "", "reproduced", "reductions within tolerance; absolute energy low", "table3.rms_* table3.max_* table3.energy_*"),
     ("Table 4", "parameter space of the component design", "component_design", "", "reproduced", "generated from the code's parameter space"),
     ("Table 5", "the four cases of the experiments", "rig", "", "partly", "on a simulated rig; ranges differ (no PI bandwidth in the paper)"),
     ("Fig. 1", "one sinusoidal unit", "springs", "fig-paper-1", "reproduced", "torque curve; the concept sketch is not redrawn"),
@@ -54,27 +89,40 @@ COVERAGE: tuple[tuple[str, str, str, str, str, str], ...] = (
     ("Fig. 3", "photo and CAD of the setup", "", "", "not applicable", "a photograph"),
     ("Fig. 4", "Simscape model of the four-bar", "drivetrain", "fig-paper-4", "partly", "drawn from the kinematics, not a Simscape diagram"),
     ("Fig. 5", "600 RPM, with and without spring", "fixed_spring", "fig-paper-5", "reproduced", "with our speed bounds drawn"),
-    ("Fig. 6", "400 RPM, three cases", "fixed_spring", "fig-paper-6", "reproduced", ""),
+    ("Fig. 6", "400 RPM, three cases", "fixed_spring", "fig-paper-6", "reproduced", "", "rpm400.rms_increase_600_spring"),
     ("Fig. 7", "adaptive spring, 300-600 RPM, trajectories", "adaptive_spring", "fig-paper-7", "reproduced", ""),
     ("Fig. 8", "adaptive spring, reductions over speed", "adaptive_spring", "fig-paper-8", "reproduced", ""),
-    ("Fig. 9", "adaptive spring, reductions over θ_init", "adaptive_spring", "fig-paper-9", "partly", "ranges compared in the chapter"),
-    ("Fig. 10", "designed spring torque and geometry", "component_design", "fig-design-torque", "reproduced", "our FE solver and search; geometry drawn"),
+    ("Fig. 9", "adaptive spring, reductions over θ_init", "adaptive_spring", "fig-paper-9", "partly", "ranges compared in the chapter", "adaptive.*_reduction_* adaptive.peak_spring_*"),
+    ("Fig. 10", "designed spring torque and geometry", "component_design", "fig-design-torque", "reproduced", "our FE solver and search; geometry drawn", "design.torque_match"),
     ("Fig. 11", "prototype photo and CAD section", "", "", "not applicable", "a photograph"),
-    ("Fig. 12", "prototype torque, two settings", "springs", "fig-paper-12", "reproduced", "from Eq. 13"),
-    ("Fig. 13", "rig: torques and energy over speed", "rig", "fig-rig-13", "partly", "simulated rig"),
-    ("Fig. 14", "rig: reductions over speed", "rig", "fig-rig-14", "partly", "simulated rig"),
+    ("Fig. 12", "prototype torque, two settings", "springs", "fig-paper-12", "reproduced", "from Eq. 13", "prototype.min_setting_peak"),
+    ("Fig. 13", "rig: torques and energy over speed", "rig", "fig-rig-13", "partly", "simulated rig", "experiment.benchmark_peak_torque"),
+    ("Fig. 14", "rig: reductions over speed", "rig", "fig-rig-14", "partly", "simulated rig", "experiment.vs_*"),
     ("Fig. 15", "rig at 400 RPM", "rig", "fig-rig-15", "partly", "simulated rig"),
     ("Fig. 16", "rig at 550 RPM", "rig", "fig-rig-16", "partly", "simulated rig"),
-    ("−60 % / −45 % / −26 %", "RMS, peak torque and energy with the spring (Sec. 3.3)", "fixed_spring", "", "reproduced", ""),
-    ("≥ 100 %", "RMS increase at 400 RPM with the 600-RPM spring (Sec. 3.4)", "fixed_spring", "", "reproduced", ""),
-    ("1.47e-5 kg m²", "rotor inertia of the optimised spring (Eq. 6)", "springs", "", "reproduced", "our reconstruction of E_magnet"),
-    ("18 J", "energy to pre-set the prototype (Sec. 5.3)", "springs", "", "reproduced", ""),
-    ("13-62 %", "RMS reduction of the adaptive spring over θ_init (Sec. 3.4)", "adaptive_spring", "fig-paper-9", "partly", "see the scorecard rows adaptive.*"),
-    ("95.9 %", "match of the designed unit (Sec. 4.1)", "component_design", "fig-design-torque", "reproduced", "ours with a magnet-volume budget (Eq. 6) the paper does not state"),
-    ("47 % / 64 %", "energy and peak saving on the rig (Sec. 5)", "rig", "fig-rig-14", "partly", "simulated rig; see the experiment.* rows"),
-    ("(beyond the paper)", "one adaptive spring sized for an envelope", "adaptive_spring", "fig-envelope", "reproduced", ""),
-    ("(beyond the paper)", "iterative learning control on the rig", "rig", "fig-rig-ilc", "reproduced", ""),
-    ("(beyond the paper)", "convex sizing and a certified bound", "convex", "fig-convex-budget", "reproduced", ""),
+    ("Sec. 3.3", "amplitude and phase of the optimised spring, 600 RPM", "fixed_spring", "", "reproduced", "phase in the convention φ_e", "table3.amplitude table3.phase"),
+    ("Sec. 3.3", "RMS, peak torque and energy reductions with the spring", "fixed_spring", "", "reproduced", "", "table3.*_reduction"),
+    ("Eq. 6", "rotor inertia of the optimised spring", "springs", "", "reproduced", "our reconstruction of E_magnet", "eq6.rotor_inertia"),
+    ("Sec. 3.3", "OCP settings (sample time, horizon, bounds)", "fixed_spring", "", "reproduced", "the model's inputs", "ocp.*"),
+    ("Sec. 3.4", "the spring optimised for 400 RPM: A, φ and reductions", "fixed_spring", "", "reproduced", "", "rpm400.amplitude rpm400.phase rpm400.rms_reduction rpm400.max_reduction"),
+    ("Sec. 3.4", "the 600-RPM spring at 400 RPM: RMS increase", "fixed_spring", "", "reproduced", "", "rpm400.rms_increase_600_spring"),
+    ("Sec. 3.4", "adaptive spring over θ_init: reduction ranges, spring torque", "adaptive_spring", "fig-paper-9", "reproduced", "", "adaptive.*_reduction_* adaptive.peak_spring_*"),
+    ("Sec. 3.4", "adaptive spring: equal to the sine optimum at 400 and 600 RPM; angle difference and energy trends", "adaptive_spring", "", "reproduced", "qualitative statements, checked as targets", "adaptive.rms_vs_sine_* adaptive.angle_difference_* adaptive.energy_reduction_drop_* adaptive.points_at_*"),
+    ("Sec. 4.1", "torque match and rotor inertia of the designed unit", "component_design", "fig-design-torque", "reproduced", "ours with a magnet-volume budget (Eq. 6) the paper does not state", "design.torque_match design.rotor_inertia design.unit_amplitude"),
+    ("Sec. 4.1", "smart start beats symmetric and random starts", "component_design", "", "partly", "compared in the chapter; no scorecard row"),
+    ("Sec. 4.2", "sunk magnets: the parasitic 4th order; two units in series", "component_design", "", "reproduced", "", "design.fourth_order_ratio design.min_setting_peak_fe fem.fourth_harmonic_sunk"),
+    ("Sec. 2.3, 5.1", "rig settings (control rate, encoder, limits, ramps)", "rig", "", "reproduced", "the model's inputs", "rig.control_rate rig.encoder_cpr rig.torque_limit rig.revolutions rig.ramp_fraction"),
+    ("Sec. 5.2", "reductions against the benchmark and the OCP case (RMS up to 71 %)", "rig", "fig-rig-14", "partly", "simulated rig", "experiment.vs_* experiment.benchmark_*"),
+    ("Sec. 5.3", "energy saved by the spring per cycle", "rig", "", "partly", "simulated rig", "experiment.energy_saving_*"),
+    ("Sec. 5.3", "energy to pre-set the prototype", "springs", "", "reproduced", "", "preset.energy"),
+    ("Sec. 5.3", "break-even and setting times of the pre-setting", "rig", "", "partly", "simulated rig", "preset.breakeven_* preset.setting_time_*"),
+    ("(beyond the paper)", "an FE solver verified against exact solutions", "fem", "", "reproduced", "", "fem.*"),
+    ("(beyond the paper)", "one adaptive spring sized for an envelope", "adaptive_spring", "fig-envelope", "reproduced", "", "envelope.* adaptive.guard_*"),
+    ("(beyond the paper)", "optimiser comparison (NOMAD, SciPy) and a two-harmonic profile", "component_design", "", "reproduced", "", "design.seconds design.mesh_error design.magnet_volume_ratio"),
+    ("(beyond the paper)", "3D end effects of the designed unit (magpylib)", "component_design", "", "reproduced", "", "design.end_effect_*"),
+    ("(beyond the paper)", "the simulated rig's own checks and iterative learning control", "rig", "fig-rig-ilc", "reproduced", "", "rig.energy_* rig.ocp_* rig.ilc_*"),
+    ("(beyond the paper)", "convex sizing and a certified bound", "convex", "fig-convex-budget", "reproduced", "", "convex.*"),
+    ("(beyond the paper)", "a design tool for your own machine", "your_machine", "fig-machine-rms", "reproduced", "", "machine.*"),
 )
 
 
@@ -90,19 +138,69 @@ def entries() -> list[Entry]:
     return out
 
 
-def counts() -> dict[str, int]:
-    """Number of entries per status (every status, in ``STATUSES`` order)."""
-    es = entries()
-    return {s: sum(e.status == s for e in es) for s in STATUSES}
+def rows_of(entry: Entry, rows: Sequence[RowLike]) -> list[RowLike]:
+    """The scorecard rows that check ``entry`` (in scorecard order)."""
+    patterns = entry.rows.split()
+    return [r for r in rows if any(fnmatch.fnmatchcase(r.id, p) for p in patterns)]
+
+
+def status(entry: Entry, rows: Sequence[RowLike]) -> str:
+    """The entry's status: its declared one, but ``partly`` instead of ``reproduced`` when
+    one of its scorecard rows is ``off`` or ``missing``."""
+    if entry.status == "reproduced" and any(r.status != "ok" for r in rows_of(entry, rows)):
+        return "partly"
+    return entry.status
+
+
+def counts(rows: Sequence[RowLike] = ()) -> dict[str, int]:
+    """Number of the paper's own items (not the extras) per status, every status in
+    ``STATUSES`` order, with the statuses of :func:`status` over ``rows``."""
+    es = [e for e in entries() if not e.extra]
+    return {s: sum(status(e, rows) == s for e in es) for s in STATUSES}
+
+
+def extras() -> list[Entry]:
+    """The results beyond the paper."""
+    return [e for e in entries() if e.extra]
 
 
 def scope() -> dict[str, int]:
-    """How many tables, figures and headline numbers of the paper the list covers (items
-    in brackets go beyond the paper and are not counted)."""
-    es = [e for e in entries() if not e.item.startswith("(")]
+    """How many tables, figures and quantitative statements of the paper the list covers
+    (items in brackets go beyond the paper and are not counted)."""
+    es = [e for e in entries() if not e.extra]
     tables = sum(e.item.startswith("Table") for e in es)
     figures = sum(e.item.startswith("Fig.") for e in es)
     return {"tables": tables, "figures": figures, "numbers": len(es) - tables - figures}
+
+
+def unlisted(rows: Sequence[RowLike]) -> list[str]:
+    """Ids of the scorecard rows that no entry lists (there should be none)."""
+    listed = {r.id for e in entries() for r in rows_of(e, rows)}
+    return [r.id for r in rows if r.id not in listed]
+
+
+def stage_notes(rows: Sequence[RowLike]) -> dict[str, str]:
+    """For the toolchain diagram: per stage (:data:`STAGES`), how many of the paper's
+    items its chapters regenerate, by status (two short lines)."""
+    out = {}
+    for key, chapters in STAGES.items():
+        es = [e for e in entries() if e.chapter in chapters and not e.extra]
+        n = {s: sum(status(e, rows) == s for e in es) for s in STATUSES}
+        out[key] = f"{n['reproduced']} of {len(es)}\nreproduced\n{n['partly']} partly"
+    return out
+
+
+_TYPESET = ((r"\^2\b", "²"), (r"\^3\b", "³"), (r"\btheta_init\b", "θ_init"),
+            (r"\bphi(\d?)\b", r"φ\1"), (r"\bpi\b", "π"), (r"\bmu_r\b", "μ_r"),
+            (r"\btheta\b", "θ"))
+
+
+def typeset(text: str) -> str:
+    """A row's description or unit as the book prints it: ``kg m^2`` -> ``kg m²``,
+    ``theta_init`` -> ``θ_init``, ``phi2`` -> ``φ2``, ``pi`` -> ``π``."""
+    for pattern, repl in _TYPESET:
+        text = re.sub(pattern, repl, text)
+    return text
 
 
 #: Why a scorecard row is ``off``: row id -> (one-line reason, section label that explains
