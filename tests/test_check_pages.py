@@ -204,3 +204,22 @@ def test_a_single_report_file(tmp_path, capsys):
     bad.write_text(page("<table><tr><th>a</th><th>b</th></tr><tr><td>1</td><td>2</td></tr>"
                         "</table>"))
     assert cp.main([str(bad), "--shots", str(tmp_path / "s")]) == 0
+
+
+@needs_chromium
+@pytest.mark.results
+def test_the_design_report_of_the_shipped_press_passes(tmp_path):
+    """The report a user of ``python -m ams design`` gets (here from the cached press
+    run): one table row per operating point, headers in words, figures at most 7 in."""
+    import re
+
+    from ams.design import report
+    from ams.results import your_machine as ym
+
+    result = ym.press()
+    paths = report.write_report(ym.machine(), result, tmp_path / "press")
+    text = paths["html"].read_text()
+    for table in re.findall(r"<table>.*?</table>", text, flags=re.S):
+        assert table.count("<tr>") == result.rpm.size + 1  # header + one row per point
+    assert "none_rms_Nm" not in text and "RMS, no spring (N m)" in text
+    assert cp.main([str(paths["html"]), "--shots", str(tmp_path / "s")]) == 0

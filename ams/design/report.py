@@ -36,6 +36,26 @@ FIGURES = {
     "torque": "Motor torque over the OCP cycle at one operating point.",
 }
 LABELS = {"none": "no spring", "sine": "sinusoidal spring", "adaptive": "adaptive spring"}
+#: Figure width (in): at most 7 in, so that the fonts keep their size on a page.
+WIDTH = 6.8
+#: Legends go above the axes, off the data.
+LEGEND_ABOVE = {"fontsize": 9, "ncol": 3, "loc": "lower right", "bbox_to_anchor": (1.0, 1.0),
+                "frameon": False}
+
+#: The report's tables: (title, [(key of :func:`point_rows`, header in words with unit)]).
+TABLES = (
+    ("RMS and peak motor torque", [
+        ("point", "point"), ("rpm", "speed (rpm)"), ("theta_init_rad", "θ_init (rad)"),
+        ("none_rms_Nm", "RMS, no spring (N m)"), ("sine_rms_Nm", "RMS, sinusoidal (N m)"),
+        ("adaptive_rms_Nm", "RMS, adaptive (N m)"), ("none_peak_Nm", "peak, no spring (N m)"),
+        ("adaptive_peak_Nm", "peak, adaptive (N m)")]),
+    ("Energy and the adaptive spring's setting", [
+        ("point", "point"), ("none_energy_J", "energy, no spring (J)"),
+        ("adaptive_energy_J", "energy, adaptive (J)"),
+        ("unit_angle_1_rad", "unit angle φ1 (rad)"), ("unit_angle_2_rad", "unit angle φ2 (rad)"),
+        ("saving_per_rev_J", "saving per revolution (J)"),
+        ("breakeven_s", "break-even of the pre-set energy (s)")]),
+)
 
 
 def point_rows(result: DesignRun) -> list[dict]:
@@ -83,21 +103,22 @@ def summary(machine: Machine, result: DesignRun) -> dict:
 def figures(result: DesignRun) -> dict[str, plt.Figure]:
     """The report's figures by name (see :data:`FIGURES`)."""
     out = {}
-    fig, ax = plt.subplots(1, 2, figsize=(9, 3.2))
+    fig, ax = plt.subplots(1, 2, figsize=(WIDTH, 3.0))
     ax[0].plot(result.angle, result.load_inertia)
     ax[0].set(xlabel="shaft angle (rad)", ylabel="J (kg m$^2$)")
     ax[1].plot(result.angle, result.load_torque)
     ax[1].set(xlabel="shaft angle (rad)", ylabel="T_load (N m)")
     fig.tight_layout()
     out["load"] = fig
-    fig, ax = plt.subplots(figsize=(9, 3.2))
+    fig, ax = plt.subplots(figsize=(WIDTH, 3.4))
     x = np.arange(result.rpm.size)
     for k, c in enumerate(CASES):
         ax.bar(x + (k - 1) * 0.27, getattr(result, f"{c}_rms"), 0.27, label=LABELS[c])
     ax.set_xticks(x, [f"{r:g}\n{t:.2f}" for r, t in zip(result.rpm, result.theta_init,
-                                                         strict=True)], fontsize=7)
-    ax.set(xlabel="rpm / theta_init (rad)", ylabel="RMS motor torque (N m)")
-    ax.legend(fontsize=8)
+                                                         strict=True)], fontsize=9)
+    ax.set(xlabel="speed (rpm) / initial crank angle θ_init (rad)",
+           ylabel="RMS motor torque (N m)")
+    ax.legend(**LEGEND_ABOVE)
     fig.tight_layout()
     out["rms"] = fig
     fig, ax = plt.subplots(figsize=(5, 3.2))
@@ -105,23 +126,24 @@ def figures(result: DesignRun) -> dict[str, plt.Figure]:
         ax.plot(result.sizing_amplitudes, result.sizing_mean_rms, "o-", label="weighted mean")
         ax.plot(result.sizing_amplitudes, result.sizing_worst_rms, "s--", label="worst point")
         ax.axvline(result.unit_amplitude, color="k", lw=0.8, label="chosen")
-        ax.legend(fontsize=8)
+        ax.legend(**LEGEND_ABOVE)
     else:
         ax.text(0.5, 0.5, f"unit amplitude given: {result.unit_amplitude:g} N m",
                 ha="center", transform=ax.transAxes)
     ax.set(xlabel="unit amplitude A (N m)", ylabel="RMS motor torque (N m)")
     fig.tight_layout()
     out["sizing"] = fig
-    fig, ax = plt.subplots(figsize=(9, 3.2))
+    fig, ax = plt.subplots(figsize=(WIDTH, 3.2))
     t = result.time[:-1] if result.time.size else np.zeros(0)
     for c in CASES:
         tq = getattr(result, f"{c}_torque")
         if tq.size == t.size and t.size:
             ax.plot(t, tq, lw=0.9, label=LABELS[c])
     i = result.show
-    ax.set(xlabel="time (s)", ylabel="motor torque (N m)",
-           title=f"rpm = {result.rpm[i]:g}, theta_init = {result.theta_init[i]:.3g} rad")
-    ax.legend(fontsize=8)
+    ax.set(xlabel="time (s)", ylabel="motor torque (N m)")
+    ax.set_title(f"{result.rpm[i]:g} rpm, θ_init = {result.theta_init[i]:.3g} rad",
+                 fontsize=9, loc="left")
+    ax.legend(**LEGEND_ABOVE)
     fig.tight_layout()
     out["torque"] = fig
     return out
@@ -129,7 +151,7 @@ def figures(result: DesignRun) -> dict[str, plt.Figure]:
 
 def _png(fig: plt.Figure) -> bytes:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight", pad_inches=0.05)
     plt.close(fig)
     return buf.getvalue()
 
@@ -138,19 +160,27 @@ def _fmt(v: object) -> str:
     if isinstance(v, bool):
         return "yes" if v else "no"
     if isinstance(v, float):
-        return "inf" if v == np.inf else f"{v:.4g}"
+        if v == np.inf:
+            return "never"
+        text = f"{v:.4g}"
+        return "0" if float(text) == 0 else text  # never "-0"
     return str(v)
 
 
-def _table_md(rows: list[dict], keys: list[str]) -> str:
-    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    lines += ["| " + " | ".join(_fmt(r[k]) for k in keys) + " |" for r in rows]
+def _table_md(rows: list[dict], columns: list[tuple[str, str]]) -> str:
+    """A Markdown table, one line per operating point, headers in words."""
+    lines = ["| " + " | ".join(h for _, h in columns) + " |", "|" + "---|" * len(columns)]
+    lines += ["| " + " | ".join(_fmt(r[k]) for k, _ in columns) + " |" for r in rows]
     return "\n".join(lines)
 
 
-SHOWN = ["point", "rpm", "theta_init_rad", "none_rms_Nm", "sine_rms_Nm", "adaptive_rms_Nm",
-         "none_peak_Nm", "adaptive_peak_Nm", "none_energy_J", "adaptive_energy_J",
-         "unit_angle_1_rad", "unit_angle_2_rad", "breakeven_s"]
+def _table_html(rows: list[dict], columns: list[tuple[str, str]]) -> str:
+    """An HTML table, one row per operating point, in a box that scrolls if it is wide."""
+    head = "".join(f"<th>{html.escape(h)}</th>" for _, h in columns)
+    body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(r[k]))}</td>" for k, _ in columns)
+                   + "</tr>" for r in rows)
+    return (f"<div class='wide'><table><thead><tr>{head}</tr></thead><tbody>{body}</tbody>"
+            "</table></div>")
 
 
 def write_report(machine: Machine, result: DesignRun, out: Path) -> dict[str, Path]:
@@ -179,10 +209,10 @@ def write_report(machine: Machine, result: DesignRun, out: Path) -> dict[str, Pa
             f"{summ['mean_rms_adaptive_Nm']:.4g} N m",
             f"- unit amplitude A = {result.unit_amplitude:.4g} N m "
             f"({'sized over the envelope' if result.sized else 'given'}); rotor inertia of "
-            f"the two units (Eq. 6) {result.rotor_inertia:.4g} kg m^2; pre-set energy "
+            f"the two units (Eq. 6) {result.rotor_inertia:.4g} kg m²; pre-set energy "
             f"{result.preset_energy:.4g} J",
             "- FE unit: " + (f"axial length {result.fe_length * 1e3:.4g} mm per unit, rotor "
-                             f"inertia {result.fe_rotor_inertia:.4g} kg m^2 for two (the 10 N m"
+                             f"inertia {result.fe_rotor_inertia:.4g} kg m² for two (the 10 N m"
                              " design's cross-section scaled by Eq. 12)"
                              if np.isfinite(float(result.fe_length))
                              else "not available (the FE "
@@ -190,8 +220,11 @@ def write_report(machine: Machine, result: DesignRun, out: Path) -> dict[str, Pa
     if summ["failures"]:
         head += ["Points that cannot be driven within the limits:", ""]
         head += [f"- {line}" for line in summ["failures"]] + [""]
-    md = head + ["## Operating points", "", _table_md(rows, SHOWN), ""]
+    md = list(head) + ["## Operating points", ""]
     body = list(md)
+    for title, columns in TABLES:
+        md += [f"### {title}", "", _table_md(rows, columns), ""]
+        body += [f"### {title}", _table_html(rows, columns)]
     for k, (name, caption) in enumerate(FIGURES.items(), start=1):
         (out / f"fig_{name}.png").write_bytes(pngs[name])
         md += [f"![Figure {k}](fig_{name}.png)", "", f"Figure {k}: {caption}", ""]
@@ -204,30 +237,32 @@ def write_report(machine: Machine, result: DesignRun, out: Path) -> dict[str, Pa
 
 
 def _html(lines: list[str]) -> str:
+    """The report page: headings, paragraphs, one list, tables and figures as they come."""
     out: list[str] = []
-    table: list[str] = []
+    items: list[str] = []
     for line in lines:
-        if line.startswith("|"):
-            if not line.startswith("|---"):
-                cells = [html.escape(c.strip()) for c in line.strip("|").split("|")]
-                tag = "th" if not table else "td"
-                table.append("<tr>" + "".join(f"<{tag}>{c}</{tag}>" for c in cells) + "</tr>")
-            continue
-        if table:
-            out.append("<table>" + "".join(table) + "</table>")
-            table = []
+        if items and not line.startswith("- "):
+            out.append("<ul>" + "".join(items) + "</ul>")
+            items = []
         if line.startswith("# "):
             out.append(f"<h1>{html.escape(line[2:])}</h1>")
         elif line.startswith("## "):
             out.append(f"<h2>{html.escape(line[3:])}</h2>")
+        elif line.startswith("### "):
+            out.append(f"<h3>{html.escape(line[4:])}</h3>")
         elif line.startswith("- "):
-            out.append(f"<li>{html.escape(line[2:])}</li>")
-        elif line.startswith("<figure>"):
+            items.append(f"<li>{html.escape(line[2:])}</li>")
+        elif line.startswith(("<figure>", "<div class='wide'>")):
             out.append(line)
         elif line:
             out.append(f"<p>{html.escape(line)}</p>")
-    style = ("body{font-family:sans-serif;max-width:60em;margin:auto}table{border-collapse:"
-             "collapse;font-size:80%}td,th{border:1px solid #ccc;padding:2px 5px}"
+    if items:
+        out.append("<ul>" + "".join(items) + "</ul>")
+    style = ("body{font-family:sans-serif;margin:0}main{max-width:60em;margin:auto;"
+             "padding:0 1em}.wide{max-width:100%;overflow-x:auto}table{border-collapse:"
+             "collapse;font-size:85%}td,th{border:1px solid #ccc;padding:2px 6px;"
+             "text-align:right}th{vertical-align:bottom}figure{margin:1em 0}"
              "img{max-width:100%}")
     return ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>Adaptive-spring design"
-            f"</title><style>{style}</style></head><body>" + "\n".join(out) + "</body></html>\n")
+            f"</title><style>{style}</style></head><body><main>" + "\n".join(out)
+            + "</main></body></html>\n")

@@ -18,7 +18,10 @@ import fnmatch
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .scorecard import Row as RowLike
 
 #: The allowed statuses.
 STATUSES = ("reproduced", "partly", "not yet", "not applicable")
@@ -45,15 +48,6 @@ STAGES = {
     "fem": ("fem", "component_design"),
     "rig": ("rig",),
 }
-
-
-class RowLike(Protocol):
-    """What this module reads of a scorecard row (:class:`ams.repro.scorecard.Row`)."""
-
-    id: str
-    status: str
-    kind: str
-    role: str
 
 
 @dataclass(frozen=True)
@@ -248,3 +242,34 @@ def where(entry: Entry) -> str:
         return "—"
     link = f"{{doc}}`{CHAPTER_TITLES[entry.chapter]} <{entry.chapter}>`"
     return link + (f", {{numref}}`Figure %s <{entry.label}>`" if entry.label else "")
+
+
+def matching(rows: Sequence[RowLike], patterns: str) -> list[RowLike]:
+    """The rows whose id matches one of the space-separated ``fnmatch`` ``patterns``."""
+    pats = patterns.split()
+    return [r for r in rows if any(fnmatch.fnmatchcase(r.id, p) for p in pats)]
+
+
+def _fmt(x: float | None) -> str:
+    return "—" if x is None else f"{x:.4g}"
+
+
+def beside(rows: Sequence[RowLike], patterns: str) -> list[tuple[str, str, str, str, str]]:
+    """A chapter's opening table: per matching row (description (where), the paper's
+    number or our target, ours, unit, status); see :func:`matching`."""
+    return [(f"{typeset(r.description)} ({typeset(r.source)})", _fmt(r.paper), _fmt(r.ours),
+             typeset(r.unit), f"**{r.status}**") for r in matching(rows, patterns)]
+
+
+def differ_lines(rows: Sequence[RowLike], patterns: str) -> list[str]:
+    """Markdown bullets for the matching rows that are ``off``: the paper's number, ours
+    and the recorded reason with a link to the section that explains it."""
+    out = []
+    for r in matching(rows, patterns):
+        if r.status == "off":
+            reason = off_reason(r.id)
+            why = (f"{reason[0]} (section {{ref}}`{reason[1]}`)" if reason
+                   else "no reason recorded yet")
+            out.append(f"* **{typeset(r.description)}**: paper {_fmt(r.paper)}, ours "
+                       f"{_fmt(r.ours)} {typeset(r.unit)}: {why}.")
+    return out
