@@ -44,12 +44,25 @@ notebooks: $(NOTEBOOKS)
 
 # The built book in headless Chromium (Debian's package; installed here if missing):
 # console errors, MathJax, tables, overflow, images, links, error outputs; screenshots.
+# Then the same check on the design report of `python -m ams design` (the shipped press,
+# from its cached run).
 check-book: $(STAMP)
 	command -v chromium >/dev/null || (apt-get update -qq && apt-get install -y -qq chromium)
 	$(PY) book/check_pages.py book/_build/html
+	$(PY) -c "import sys; from pathlib import Path; from ams.design import report; \
+	from ams.results import your_machine as ym; \
+	report.write_report(ym.machine(), ym.press(), Path(sys.argv[1]))" book/_build/design_report
+	$(PY) book/check_pages.py book/_build/design_report/report.html
 
 # The chapters as notebooks in JupyterLab (jupytext opens the MyST files; the venv's kernel).
-lab: $(STAMP)
+# A double click opens a chapter as a notebook: jupytext's default-viewer setting, written
+# into the venv's JupyterLab settings (overrides.json of its application directory).
+LAB_SETTINGS := $(VENV)/share/jupyter/lab/settings/overrides.json
+$(LAB_SETTINGS): $(STAMP)
+	@mkdir -p $(dir $@)
+	$(VENV)/bin/jupytext-config --settings-file $@ set-default-viewer markdown myst
+
+lab: $(STAMP) $(LAB_SETTINGS)
 	$(VENV)/bin/jupyter lab --notebook-dir=book $$( [ "$$(id -u)" = 0 ] && echo --allow-root )
 
 # The book's execution cache (jupyter-cache) is keyed on a chapter's code cells only, so

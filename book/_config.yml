@@ -33,12 +33,14 @@ parse:
 sphinx:
   extra_extensions:
     - sphinx.ext.autodoc
+  local_extensions:
+    notebook_line: _ext   # every chapter page links its .ipynb (book/_ext/notebook_line.py)
   config:
     # the default extensions without sphinx_thebe and intersphinx (unused)
     extensions: [sphinx_togglebutton, sphinx_copybutton, myst_nb, jupyter_book,
                  sphinx_comments, sphinx_external_toc, sphinx_design, sphinx_book_theme,
                  sphinx.ext.autodoc,
-                 sphinxcontrib.bibtex]
+                 sphinxcontrib.bibtex, notebook_line]
     html_context:
       default_mode: light
     autodoc_typehints: none
