@@ -254,11 +254,26 @@ def _fmt(x: float | None) -> str:
     return "—" if x is None else f"{x:.4g}"
 
 
+def unit_text(unit: str) -> str:
+    """A unit as printed after a number ("" for a dimensionless ``-``)."""
+    return "" if unit in ("", "-") else typeset(unit)
+
+
+def paper_text(row: RowLike) -> str:
+    """The paper's number of a row, or the bound (``≥ 100``) of a one-sided row."""
+    return row.tolerance if row.tolerance.startswith(("≥", "≤")) else _fmt(row.paper)
+
+
+def paper_beside_ours(row: RowLike) -> str:
+    """``paper / ours unit`` of one row."""
+    return f"{paper_text(row)} / {_fmt(row.ours)} {unit_text(row.unit)}".rstrip()
+
+
 def beside(rows: Sequence[RowLike], patterns: str) -> list[tuple[str, str, str, str, str]]:
     """A chapter's opening table: per matching row (description (where), the paper's
     number or our target, ours, unit, status); see :func:`matching`."""
-    return [(f"{typeset(r.description)} ({typeset(r.source)})", _fmt(r.paper), _fmt(r.ours),
-             typeset(r.unit), f"**{r.status}**") for r in matching(rows, patterns)]
+    return [(f"{typeset(r.description)} ({typeset(r.source)})", paper_text(r), _fmt(r.ours),
+             unit_text(r.unit), f"**{r.status}**") for r in matching(rows, patterns)]
 
 
 def differ_lines(rows: Sequence[RowLike], patterns: str) -> list[str]:
@@ -270,6 +285,6 @@ def differ_lines(rows: Sequence[RowLike], patterns: str) -> list[str]:
             reason = off_reason(r.id)
             why = (f"{reason[0]} (section {{ref}}`{reason[1]}`)" if reason
                    else "no reason recorded yet")
-            out.append(f"* **{typeset(r.description)}**: paper {_fmt(r.paper)}, ours "
-                       f"{_fmt(r.ours)} {typeset(r.unit)}: {why}.")
+            out.append(f"* **{typeset(r.description)}**: paper {paper_text(r)}, ours "
+                       f"{_fmt(r.ours)} {unit_text(r.unit)}: {why}.")
     return out
