@@ -174,8 +174,9 @@ def _table_md(rows: list[dict], columns: list[tuple[str, str]]) -> str:
     return "\n".join(lines)
 
 
-def _table_html(rows: list[dict], columns: list[tuple[str, str]]) -> str:
-    """An HTML table, one row per operating point, in a box that scrolls if it is wide."""
+def table_html(rows: list[dict], columns: list[tuple[str, str]]) -> str:
+    """An HTML table of :func:`point_rows` (SI units, rad), one row per operating point,
+    headers in words with units, in a box that scrolls if it is wide."""
     head = "".join(f"<th>{html.escape(h)}</th>" for _, h in columns)
     body = "".join("<tr>" + "".join(f"<td>{html.escape(_fmt(r[k]))}</td>" for k, _ in columns)
                    + "</tr>" for r in rows)
@@ -224,7 +225,7 @@ def write_report(machine: Machine, result: DesignRun, out: Path) -> dict[str, Pa
     body = list(md)
     for title, columns in TABLES:
         md += [f"### {title}", "", _table_md(rows, columns), ""]
-        body += [f"### {title}", _table_html(rows, columns)]
+        body += [f"### {title}", table_html(rows, columns)]
     for k, (name, caption) in enumerate(FIGURES.items(), start=1):
         (out / f"fig_{name}.png").write_bytes(pngs[name])
         md += [f"![Figure {k}](fig_{name}.png)", "", f"Figure {k}: {caption}", ""]
@@ -232,12 +233,13 @@ def write_report(machine: Machine, result: DesignRun, out: Path) -> dict[str, Pa
         body += [f'<figure><img src="data:image/png;base64,{b64}"/><figcaption>Figure {k}: '
                  f"{html.escape(caption)}</figcaption></figure>"]
     paths["md"].write_text("\n".join(md) + "\n")
-    paths["html"].write_text(_html(body))
+    paths["html"].write_text(html_page(body))
     return paths
 
 
-def _html(lines: list[str]) -> str:
-    """The report page: headings, paragraphs, one list, tables and figures as they come."""
+def html_page(lines: list[str]) -> str:
+    """The report page from its lines (Markdown headings, paragraphs, list items, and
+    HTML tables and figures as they come; numbers in SI units)."""
     out: list[str] = []
     items: list[str] = []
     for line in lines:

@@ -14,7 +14,7 @@ def _rows(n):
 def test_one_row_per_point_and_headers_in_words():
     rows = _rows(5)
     for _, columns in report.TABLES:
-        html = report._table_html(rows, columns)
+        html = report.table_html(rows, columns)
         assert html.count("<tr>") == 1 + len(rows)
         head = re.search(r"<thead>(.*)</thead>", html).group(1)
         assert head.count("<th>") == len(columns)
@@ -28,7 +28,7 @@ def test_the_page_keeps_every_table_apart_from_the_text():
     rows = _rows(3)
     lines = ["# t", "", "- a", "- b", "## Operating points"]
     for title, columns in report.TABLES:
-        lines += [f"### {title}", report._table_html(rows, columns)]
-    page = report._html(lines)
+        lines += [f"### {title}", report.table_html(rows, columns)]
+    page = report.html_page(lines)
     assert page.count("<table>") == len(report.TABLES)
     assert page.count("<ul>") == 1 and "<main>" in page
