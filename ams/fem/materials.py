@@ -5,13 +5,24 @@ Constitutive laws (SI units, B in T, H in A/m):
 * linear material: ``B = mu0 * mu_r * H``;
 * permanent magnet (linear recoil line): ``B = mu0 * mu_r * H + Br * m`` with ``m`` the
   unit magnetisation direction;
-* soft iron: ``H = nu(|B|^2) * B`` with ``nu = H(B) / B`` (m/H), ``H(B)`` a monotone
-  piecewise-cubic (PCHIP) interpolant of the measured points, extended to negative ``B`` as
-  an odd function so that its slope at ``B = 0`` is the initial permeability. Any strictly
-  increasing table gives a strictly increasing ``H(B)`` (a steep knee with few points
-  included) and the Newton iteration an exact derivative. Above the last measured point the
-  curve continues as a straight line of slope ``mu0`` (saturated iron never becomes less
-  permeable than vacuum).
+* soft iron: ``H = nu(|B|^2) * B`` with ``nu = H(B) / B`` (m/H). The curve is read as a
+  monotone interpolant of the iron's polarisation ``J(H) = B - mu0 H`` (T): PCHIP through the
+  table's ``(H_i, J_i)``, extended to negative ``H`` as an odd function. Every table whose
+  secant slopes are at least ``mu0`` has non-decreasing ``J_i``, so ``dB/dH = mu0 + J'(H)``
+  is at least ``mu0`` everywhere (no undershoot, however steep the knee or however many
+  segments of slope exactly ``mu0`` the table ends with), ``B(H)`` increases strictly and
+  passes through every point. ``H(B)``, which the Newton iteration needs, is the cubic
+  Hermite interpolant of this ``B(H)`` on :data:`SUBDIVISIONS` nodes per table segment
+  with the exact slopes ``dH/dB = 1/(mu0 + J')`` (through the points, slope bound kept to
+  round-off). Above the last point the curve continues as a straight line of slope ``mu0``
+  (saturated iron never becomes less permeable than vacuum).
+
+FEMM (``fkn/matprop.cpp``, ``CMaterialProp::GetSlopes``/``GetH``) interpolates ``H(B)`` by
+a cubic spline through the points; where a segment of the spline is not monotone it
+replaces the table by 3-point moving averages until it is; above the last point it
+continues linearly with the spline's end slope; for a material with lamination fill below
+1 it mixes ``fill * B/H + (1 - fill) mu0``. ``ams.fem`` keeps the points as given (no
+smoothing), ends in ``mu0`` and takes solid iron (fill 1).
 
 The paper's materials (Sec. 4.1): magnets NdFeB 42H, back iron M-19. Their data live in
 ``data/materials`` with their source named in the file.
@@ -24,15 +35,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
+from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
 from ..core.checks import check_instance, check_number, check_vector
 from ..core.params import DATA
 
 MU0 = 4e-7 * np.pi  # vacuum permeability, H/m (the classical value; FEMM uses the same)
 MATERIALS = DATA / "materials"
-#: Largest relative undershoot of the interpolated slope dB/dH below mu0 that is accepted.
-MU0_UNDERSHOOT = 0.02
+#: Hermite nodes of ``H(B)`` per segment of the table (8: the slope bound holds to round-off
+#: and ``H(B)`` is within 0.02 % of the exact inverse of ``B(H)`` for FEMM's M-19 tables).
+SUBDIVISIONS = 8
 
 
 @dataclass(frozen=True)
@@ -183,12 +195,12 @@ def _is_number(text: str) -> bool:
 class Reluctivity:
     """``nu(b2)`` (m/H) and ``d nu / d b2`` of a B-H curve, with ``b2 = |B|^2`` in T^2.
 
-    Built by :func:`reluctivity` from ``h_pchip``, the monotone interpolant ``H(B)``
+    Built by :func:`reluctivity` from ``h_spline``, the monotone interpolant ``H(B)``
     (A/m) of the curve's points; call it with an array of ``b2``.
     """
 
     curve: BHCurve
-    h_pchip: PchipInterpolator
+    h_spline: CubicHermiteSpline
     b_max: float
     h_max: float
 
@@ -208,21 +220,21 @@ class Reluctivity:
         inside = b <= self.b_max
         h = np.empty_like(b)
         dh = np.empty_like(b)
-        h[inside] = self.h_pchip(b[inside])
-        dh[inside] = self.h_pchip(b[inside], 1)
+        h[inside] = self.h_spline(b[inside])
+        dh[inside] = self.h_spline(b[inside], 1)
         # H = h_max + (B - b_max)/mu0 above the last point
         h[~inside] = self.h_max + (b[~inside] - self.b_max) / MU0
         dh[~inside] = 1.0 / MU0
         zero = b <= 0.0
         bs = np.where(zero, 1.0, b)
-        nu = np.where(zero, self.h_pchip(0.0, 1), h / bs)
+        nu = np.where(zero, self.h_spline(0.0, 1), h / bs)
         dnu = np.where(zero, 0.0, (dh - nu) / (2.0 * bs * bs))
         return nu, dnu
 
     def energy_density(self, b2: np.ndarray) -> np.ndarray:
         """Stored energy density ``w = int_0^B H dB`` (J/m^3) at ``b2 = |B|^2`` (T^2)."""
         b = np.sqrt(np.maximum(np.asarray(b2, dtype=float), 0.0))
-        anti = self.h_pchip.antiderivative()
+        anti = self.h_spline.antiderivative()
         w0 = float(anti(0.0))
         inside = b <= self.b_max
         w = np.empty_like(b)
@@ -240,25 +252,33 @@ class Reluctivity:
 def reluctivity(curve: BHCurve) -> Reluctivity:
     """Monotone interpolation of a B-H curve, ``nu(|B|^2) = H(B)/B`` (Sec. 4.1 back iron).
 
-    PCHIP through the points ``(B_i, H_i)`` and their mirror images ``(-B_i, -H_i)`` (an odd
-    ``H(B)``, so the slope at ``B = 0`` is the initial permeability's reciprocal). PCHIP
-    keeps every strictly increasing table strictly increasing; the interpolant is still
-    checked on a fine grid: ``H(B)`` must increase, else ``ValueError``. Its slope ``dB/dH``
-    may undershoot ``mu0`` a little between points whose secant slope is itself close to
-    ``mu0`` (a cubic overshoot: 1.5 % for FEMM's Metals-Handbook M-19 near 2.07 T, whose
-    last secants equal ``mu0``); more than
-    :data:`MU0_UNDERSHOOT` below ``mu0`` raises ``ValueError``. (The table's own secant slopes
-    are checked strictly by :class:`BHCurve`.)
+    PCHIP of the polarisation ``J = B - mu0 H`` over ``H`` through the points and their
+    mirror images (an odd curve, so the slope at the origin is the initial permeability),
+    then ``H(B)`` as the cubic Hermite interpolant of the inverse on :data:`SUBDIVISIONS`
+    nodes per segment with the exact slopes (module docstring). Every table that
+    :class:`BHCurve` accepts (increasing, secant slopes at least ``mu0``) is accepted; the
+    result is still checked on a fine grid (``H(B)`` increasing, ``dB/dH >= mu0`` to
+    round-off), else ``ValueError``.
     """
     b = np.asarray(curve.b, dtype=float)
     h = np.asarray(curve.h, dtype=float)
-    pchip = PchipInterpolator(np.concatenate([-b[:0:-1], b]), np.concatenate([-h[:0:-1], h]))
-    rel = Reluctivity(curve, pchip, float(b[-1]), float(h[-1]))
+    # J_i is non-decreasing up to round-off where a secant slope equals mu0
+    j = np.maximum.accumulate(np.maximum(b - MU0 * h, 0.0))
+    j_of_h = PchipInterpolator(np.concatenate([-h[:0:-1], h]), np.concatenate([-j[:0:-1], j]))
+    t = np.arange(SUBDIVISIONS) / SUBDIVISIONS
+    hn = np.concatenate([(h[:-1, None] + np.diff(h)[:, None] * t).ravel(), h[-1:]])
+    bn = MU0 * hn + j_of_h(hn)
+    bn[SUBDIVISIONS::SUBDIVISIONS] = b[1:]  # through the table's points exactly
+    slope = 1.0 / (MU0 + j_of_h(hn, 1))
+    spline = CubicHermiteSpline(np.concatenate([-bn[:0:-1], bn]),
+                                np.concatenate([-hn[:0:-1], hn]),
+                                np.concatenate([slope[:0:-1], slope]))
+    rel = Reluctivity(curve, spline, float(b[-1]), float(h[-1]))
     bb = np.linspace(0.0, b[-1], 8001)
-    dh_db = pchip(bb, 1)
+    dh_db = spline(bb, 1)
     if np.any(dh_db <= 0):
         raise ValueError(f"B-H curve {curve.name!r}: interpolated H(B) is not monotone")
-    if np.any(dh_db * MU0 * (1.0 - MU0_UNDERSHOOT) > 1.0):
+    if np.any(dh_db * MU0 > 1.0 + 1e-9):
         worst = float(bb[np.argmax(dh_db)])
         raise ValueError(
             f"B-H curve {curve.name!r}: interpolated slope dB/dH falls below mu0 "

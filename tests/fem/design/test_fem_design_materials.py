@@ -1,13 +1,11 @@
 """Solver fixes for the design loop: monotone B-H interpolation of any monotone table, the
 traceable M-19 table, strict CSV parsing and finite magnet angles."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from ams.fem.geometry import Magnet, Part
-from ams.fem.materials import MU0, MU0_UNDERSHOOT, BHCurve, load_bh_curve, reluctivity
+from ams.fem.materials import MATERIALS, MU0, BHCurve, load_bh_curve, reluctivity
 
 #: A FEMM-like table with a steep knee and few points (H in multiples of 1 Oe = 79.6 A/m).
 STEEP_B = (0.0, 0.65, 0.99, 1.2, 1.33, 1.43, 1.5, 1.57, 1.65, 1.74, 1.85, 1.98)
@@ -17,8 +15,7 @@ STEEP_H = (0.0, 79.6, 159.0, 318.0, 477.0, 637.0, 795.0, 1591.0, 3183.0, 6366.0,
 
 @pytest.mark.parametrize("curve", [
     BHCurve("steep knee", STEEP_B, STEEP_H),
-    load_bh_curve(Path(__file__).resolve().parents[2] / "data" / "m19_metals_handbook_bh.csv",
-                  "M-19 (Metals Handbook)"),
+    load_bh_curve(MATERIALS / "m19_metals_handbook_bh.csv", "M-19 (Metals Handbook)"),
     load_bh_curve(),
 ], ids=["steep", "metals-handbook", "m19-steel"])
 def test_any_monotone_table_gives_a_monotone_curve_through_its_points(curve):
@@ -28,7 +25,7 @@ def test_any_monotone_table_gives_a_monotone_curve_through_its_points(curve):
     bb = np.linspace(1e-5, 1.5 * b[-1], 30001)
     h = rel.h_of_b(bb)
     assert np.all(np.diff(h) > 0)
-    assert np.all(np.diff(bb) / np.diff(h) >= MU0 * (1 - MU0_UNDERSHOOT))
+    assert np.all(np.diff(bb) / np.diff(h) >= MU0 * (1 - 1e-9))
     # Newton's tangent: d nu/d b2 is the derivative of nu(b2) (central differences)
     b2 = np.array([0.01, 0.3, 0.9, 1.7, 2.5, 3.5, 5.0]) * b[-1] ** 2 / 4
     step = 1e-6 * b2
