@@ -283,7 +283,8 @@ def reference_spring(
     sunk: bool = False,
 ) -> SpringGeometry:
     """The verification spring of ``ams``: a radial-flux unit (2 pole pairs by default) of
-    the scale of the paper's prototype (Sec. 4.1-4.2). Radii in m:
+    our radii (the paper gives no dimensions of its prototype), of the size of a unit of a
+    few N m. Radii in m:
 
     rotor ring 10-30 mm (back iron 10-24 mm, magnets 24-30 mm), air gap 30-31 mm, stator
     ring 31-50 mm (magnets 31-37 mm, back iron 37-50 mm). ``iron=None`` makes it ironless

@@ -116,7 +116,7 @@ OFF_REASONS: dict[str, tuple[str, str]] = {
     "rpm400.rms_reduction": ("the paper gives no horizon N at 400 RPM; ±5 % of N moves it more", "fixed-sensitivity"),
     "adaptive.rms_reduction_max": ("our reductions at θ_init = 3.3 rad are already 1-2 pp above the paper's (unstated ramp shape)", "adaptive-differ"),
     "adaptive.max_reduction_max": ("the peaks sit in the ramps, whose exact shape the paper does not give", "adaptive-differ"),
-    "design.rotor_inertia": ("the fixed envelope's solid rotor back iron (10-24 mm) carries about half of it; Table 1 is the prototype's rotor", "design-inertia"),
+    "design.rotor_inertia": ("the radii are ours (the paper gives none): our solid rotor back iron (10-24 mm) carries much of it; Table 1 is the prototype's rotor", "design-inertia"),
     "design.magnet_volume_ratio": ("in the fixed envelope no design found stores the wanted energy in the Eq. 6 volume; the budget is a penalty", "design-budget"),
     "design.torque_match": ("the magnet-volume budget we add trades match for magnet (without it our match was above the paper's)", "design-budget"),
     "preset.breakeven_low": ("our per-cycle saving at low speed is half the paper's", "rig-preset"),

@@ -212,14 +212,16 @@ class Evaluation:
 @dataclass(frozen=True, eq=False)
 class DesignProblem:
     """What every evaluation of a search shares: the design ``space``, the ``wanted`` torque
-    (N m) at the rotor angles :func:`angles` (``len(wanted)`` of them), the mesh ``spec``
-    and the Newton tolerance ``tol`` (relative residual, -). Checked on construction;
+    (N m) at the rotor angles :func:`angles` (``len(wanted)`` of them), the mesh ``spec``,
+    the Newton tolerance ``tol`` (relative residual, -) and the magnet ``budget`` (m^3;
+    ``None``: :func:`.magnet_budget`, ``inf``: no budget). Checked on construction;
     ``wanted`` is stored as a float array."""
 
     space: DesignSpace
     wanted: np.ndarray
     spec: MeshSpec = DESIGN_MESH
     tol: float = DESIGN_TOL
+    budget: float | None = None
 
     def __post_init__(self) -> None:
         for name, value, kind in (("space", self.space, DesignSpace),
@@ -228,6 +230,8 @@ class DesignProblem:
         object.__setattr__(self, "wanted", check_vector("wanted (N m)", self.wanted,
                                                         min_size=2))
         check_number("tol (-)", self.tol)
+        if self.budget is not None and self.budget != np.inf:
+            check_number("budget (m^3)", self.budget)
 
 
 def evaluate(space: DesignSpace, wanted: np.ndarray, x: np.ndarray,
@@ -248,8 +252,10 @@ def evaluate_in(problem: DesignProblem, x: np.ndarray,
     """:func:`~ams.fem.design.evaluate` of the design vector ``x`` (thickness in m, the rest
     fractions or
     integers) in a validated ``problem``, magnet budget ``budget`` (m^3; default
-    :func:`.magnet_budget`): the searches' call, without the argument checks."""
+    the problem's, else :func:`.magnet_budget`): the searches' call, without the argument
+    checks."""
     space, wanted = problem.space, problem.wanted
+    budget = problem.budget if budget is None else budget
     budget = magnet_budget(wanted) if budget is None else float(budget)
     t0 = time.perf_counter()
     xt = tuple(float(v) for v in x)

@@ -100,7 +100,8 @@ class Evaluator:
         if log:
             key = cache.cache_key("design_evals", {"space": problem.space,
                                                    "wanted": problem.wanted,
-                                                   "spec": problem.spec, "tol": problem.tol},
+                                                   "spec": problem.spec, "tol": problem.tol,
+                                                   "budget": repr(problem.budget)},
                                   sys.modules[__name__], CODE)
             self.path = LOG_DIR / f"{key}.jsonl"
             if fresh and self.path.exists():
@@ -190,12 +191,13 @@ class Evaluator:
 def run_nomad(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals: int = 300,
               max_seconds: float = 170.0, seed: int = 0, n_jobs: int = 2,
               log: bool = True, fresh: bool = False, progress: str | None = None,
-              spec: MeshSpec = DESIGN_MESH, tol: float = DESIGN_TOL) -> SearchResult:
+              spec: MeshSpec = DESIGN_MESH, tol: float = DESIGN_TOL,
+              budget: float | None = None) -> SearchResult:
     """NOMAD 4 from ``x0`` (module docstring); stops after ``max_evals`` evaluations,
     ``max_seconds`` of wall time or NOMAD's own convergence. ``spec`` and ``tol``: mesh and
-    Newton tolerance of every evaluation; ``log``: use the evaluation log (``fresh``:
-    start it anew)."""
-    problem = DesignProblem(space, wanted, spec, tol)
+    Newton tolerance of every evaluation; ``budget``: the magnet budget (m^3, ``None``:
+    Eq. 6's, ``inf``: none); ``log``: use the evaluation log (``fresh``: start it anew)."""
+    problem = DesignProblem(space, wanted, spec, tol, budget)
     reason = space.infeasibility(x0)  # NOMAD crashes (segfault) on a start outside the bounds
     if reason:
         raise InfeasibleDesign(f"x0: {reason}")
@@ -245,10 +247,11 @@ def run_nomad(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals:
 def run_scipy(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, max_evals: int = 300,
               max_seconds: float = 170.0, log: bool = True, fresh: bool = False,
               progress: str | None = None, spec: MeshSpec = DESIGN_MESH,
-              tol: float = DESIGN_TOL) -> SearchResult:
+              tol: float = DESIGN_TOL, budget: float | None = None) -> SearchResult:
     """SciPy's bounded Powell search over the continuous entries from ``x0``, polarities
-    fixed (module docstring); stops after ``max_evals`` evaluations or ``max_seconds``."""
-    problem = DesignProblem(space, wanted, spec, tol)
+    fixed (module docstring); stops after ``max_evals`` evaluations or ``max_seconds``;
+    ``budget`` as for :func:`run_nomad`."""
+    problem = DesignProblem(space, wanted, spec, tol, budget)
     reason = space.infeasibility(x0)
     if reason:
         raise InfeasibleDesign(f"x0: {reason}")
