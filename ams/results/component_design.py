@@ -37,8 +37,11 @@ CODE = dsr.CODE + (dsr, fourier, springs, targets, sys.modules[__name__])
 CODE_3D = CODE + (m3d,)
 END_ANGLES = (np.pi / 8, np.pi / 4)  # rotor angles (rad) of the 3D cross-check
 AMPLITUDE = 10.0  # N m, one unit (Sec. 4.1)
-MAIN_EVALS, MAIN_SECONDS = 100, 900.0  # the NOMAD run from the smart start (a time cap
+MAIN_EVALS, MAIN_SECONDS = 400, 7200.0  # the NOMAD runs from the smart start (a time cap
 #: for safety only: the budget is in evaluations, so the result does not depend on the load)
+#: Share of the evaluations at the end of a run over which its best match must not move
+#: (by more than PLATEAU_PP percentage points) to count as converged.
+PLATEAU_SHARE, PLATEAU_PP = 0.25, 0.05
 CMP_EVALS, CMP_SECONDS = 15, 600.0  # each run of the optimiser comparison
 SINK_MM = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0)  # sinking depths (mm), Sec. 4.2 sweep:
 #: those below the thinnest magnet, and the thinnest magnet
@@ -126,12 +129,12 @@ class ComponentDesignRun:
 
 
 def _run(name: str, wanted: np.ndarray, start: str, evals: int, seconds: float,
-         fresh: bool) -> ComponentDesignRun:
+         fresh: bool, budget: float | None = None) -> ComponentDesignRun:
     space = dc.space_for(wanted)
     x0 = starts(space, wanted)[start]
     fn = dsr.run_nomad if name == "NOMAD" else dsr.run_scipy
     r = fn(space, wanted, x0, max_evals=evals, max_seconds=seconds, fresh=fresh,
-           progress=f"{name} from the {start} start")
+           progress=f"{name} from the {start} start", budget=budget)
     start_ev = dc.evaluate(space, wanted, x0)
     b = r.best
     return ComponentDesignRun(r.optimiser, start, np.asarray(b.x), b.match, b.length,
@@ -142,18 +145,35 @@ def _run(name: str, wanted: np.ndarray, start: str, evals: int, seconds: float,
 
 
 def _cached_run(key: str, wanted, optimiser, start, evals, seconds,
-                recompute) -> ComponentDesignRun:
+                recompute, budget: float | None = None) -> ComponentDesignRun:
+    inputs = {"wanted": wanted, "optimiser": optimiser, "start": start, "evals": evals,
+              "seconds": seconds, "mesh": dc.DESIGN_MESH, "tol": dc.DESIGN_TOL}
+    if budget is not None:
+        inputs["budget"] = repr(budget)
     return cache.get_or_compute(
-        key, lambda: _run(optimiser, wanted, start, evals, seconds, recompute),
-        {"wanted": wanted, "optimiser": optimiser, "start": start, "evals": evals,
-         "seconds": seconds, "mesh": dc.DESIGN_MESH, "tol": dc.DESIGN_TOL},
-        ComponentDesignRun, code=CODE, recompute=recompute)
+        key, lambda: _run(optimiser, wanted, start, evals, seconds, recompute, budget),
+        inputs, ComponentDesignRun, code=CODE, recompute=recompute)
 
 
 def design(recompute: bool = False) -> ComponentDesignRun:
-    """The paper's design (Figure 10): NOMAD from the smart start, 10 sin(2 theta) N m."""
+    """The paper's design (Figure 10): NOMAD from the smart start, 10 sin(2 theta) N m,
+    with the magnet budget, :data:`MAIN_EVALS` evaluations."""
     return _cached_run("design_main", sine_space()[1], "NOMAD", "smart", MAIN_EVALS,
                        MAIN_SECONDS, recompute)
+
+
+def design_without_budget(recompute: bool = False) -> ComponentDesignRun:
+    """:func:`design` without the magnet budget (Eq. 10 alone)."""
+    return _cached_run("design_free", sine_space()[1], "NOMAD", "smart", MAIN_EVALS,
+                       MAIN_SECONDS, recompute, budget=np.inf)
+
+
+def plateau(run: ComponentDesignRun, share: float = PLATEAU_SHARE) -> float:
+    """How far (percentage points) the best match moved over the last ``share`` of the
+    run's evaluations: below :data:`PLATEAU_PP`, the run has converged."""
+    h = np.asarray(run.history)
+    k = max(int(np.floor((1.0 - share) * h.size)) - 1, 0)
+    return float(h[-1] - h[k])
 
 
 def comparison(recompute: bool = False) -> list[ComponentDesignRun]:
@@ -315,9 +335,13 @@ def comparison_rows(recompute: bool = False) -> list[dict]:
 def scorecard_values(recompute: bool = False) -> dict[str, float]:
     """Our values of the ``design.*`` rows."""
     run = design(recompute)
+    free = design_without_budget(recompute)
     s = sunk(recompute)
     e = end_effect(recompute)
     return {"design.torque_match": run.match,
+            "design.torque_match_without_budget": free.match,
+            "design.match_change_last_quarter": plateau(run),
+            "design.evaluations": float(run.n_evals),
             "design.fourth_order_ratio": s.ratio_at_depth,
             "design.min_setting_peak_fe": float(np.max(np.abs(s.series_min))),
             "design.rotor_inertia": rotor_inertia(run)["fe_design"],
@@ -331,6 +355,7 @@ def scorecard_values(recompute: bool = False) -> dict[str, float]:
 def reproduce() -> None:
     """Recompute every design result from scratch (about 10 min on 2 cores)."""
     design(recompute=True)
+    design_without_budget(recompute=True)
     sunk(recompute=True)
     comparison(recompute=True)
     two_harmonic(recompute=True)
