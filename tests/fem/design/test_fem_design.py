@@ -147,3 +147,29 @@ def test_magnet_budget_is_eq6_and_the_penalty_charges_only_the_excess(wanted):
     assert free.cost == pytest.approx(free.mismatch) and free.match == ev.match
     tight = dc.evaluate(space, wanted, x, COARSE, budget=0.5 * ev.volume)
     assert tight.cost == pytest.approx(tight.mismatch + 1.0)
+
+
+def test_the_problems_budget_reaches_the_search_and_its_log(wanted, tmp_path, monkeypatch):
+    monkeypatch.setattr(dsr, "LOG_DIR", tmp_path)
+    space = small_space(wanted)
+    x0 = dc.smart_start(space, wanted)
+    tight = 0.5 * dc.evaluate(space, wanted, x0, COARSE).volume
+    r = {b: dsr.run_nomad(space, wanted, x0, max_evals=3, n_jobs=1, spec=COARSE, budget=b)
+         for b in (np.inf, tight)}
+    # no budget: the cost is the mismatch alone; half the start's volume: one more
+    assert r[np.inf].costs[0] == pytest.approx(r[np.inf].history[0])
+    assert r[tight].costs[0] == pytest.approx(r[tight].history[0] + 1.0)
+    assert len(list(tmp_path.glob("*.jsonl"))) == 2  # one log per budget
+    with pytest.raises(ValueError, match="budget"):
+        dc.DesignProblem(space, wanted, COARSE, budget=-1.0)
+
+
+def test_plateau_is_the_best_matchs_move_over_the_last_quarter():
+    from ams.results import component_design as cd
+
+    run = cd.ComponentDesignRun(
+        "NOMAD", "smart", np.zeros(1), 95.0, 0.01, np.zeros(1), np.zeros(1), np.zeros(1),
+        np.array([80.0, 90.0, 94.0, 94.5, 95.0, 95.0, 95.0, 95.2]), 8, 0, 1.0, 1.0, 0,
+        80.0, "", 1.0, 1.0)
+    assert cd.plateau(run) == pytest.approx(0.2)  # from evaluation 6 to 8
+    assert cd.plateau(run, 0.5) == pytest.approx(95.2 - 94.5)
