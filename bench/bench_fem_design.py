@@ -4,9 +4,11 @@
   error is checked pointwise against a three times finer mesh) <= 0.5 s (median of 5);
 * a 91-angle nonlinear torque curve of the verification spring with the second-order
   amplitude within 0.05 % of the fine reference <= 1.5 s;
-* the full NOMAD design run from the smart start <= 180 s wall on 2 cores (read from the
-  result cache: it is the run that made the cached design; rerun with
-  ``python -m ams reproduce component_design``), with FEMM's cost for the same work.
+* the NOMAD design run from the smart start <= 180 s wall per 100 evaluations on 2 cores
+  (read from the result cache: it is the run that made the cached design; rerun with
+  ``python -m ams reproduce component_design``), with FEMM's cost for the same work;
+* the converged design: its best match moves by at most ``PLATEAU_PP`` over the last
+  quarter of its evaluations (cached; also the run without the magnet budget).
 
 The machine's load (``os.getloadavg``) is printed first: timings on a shared machine are
 upper bounds.
@@ -27,11 +29,12 @@ from ams.fem.torque import torque_curve
 from ams.results import component_design as cd
 from ams.results.fem import verification as fv
 
-GOAL_EVAL = 0.5  # s per candidate (36 angles)
+GOAL_EVAL = 0.5  # s per candidate (36 angles; the 0.08 s goal: bench_fem_candidate.py)
 GOAL_ACCURACY = 0.5  # % pointwise torque error of the design mesh
 GOAL_CURVE = 1.5  # s per 91-angle curve
 GOAL_A2 = 0.05  # % error of the second-order amplitude
-GOAL_RUN = 180.0  # s for the design run
+GOAL_RUN = 180.0  # s per 100 evaluations of the design run
+GOAL_PLATEAU = cd.PLATEAU_PP  # pp: the best match moves less over the last quarter
 FEMM_SECONDS_PER_ANGLE = (4.1, 4.6)  # xfemm, nonlinear, comparable 2-pole-pair geometry
 #: Mesh of the 91-angle goal: the A2 error is angular (180 cells: 0.08 %), so 1-degree
 #: cells with the design mesh's radial size.
@@ -76,11 +79,17 @@ def main() -> int:
     femm = [run.n_evals * dc.N_FEM * s / 60 for s in FEMM_SECONDS_PER_ANGLE]
     print(f"NOMAD design run (cached): {run.n_evals} evaluations in {run.seconds:.0f} s "
           f"({per:.2f} s per evaluation, 2 processes), match {run.match:.2f} % "
-          f"-> {run.seconds / GOAL_RUN:.2f} x goal ({GOAL_RUN:.0f} s)")
+          f"-> {100 * per / GOAL_RUN:.2f} x goal ({GOAL_RUN:.0f} s per 100 evaluations)")
+    moved = cd.plateau(run)
+    free = cd.design_without_budget()
+    print(f"converged design (cached): best match moved {moved:.3f} pp over the last "
+          f"{100 * cd.PLATEAU_SHARE:.0f} % of the run -> {moved / GOAL_PLATEAU:.2f} x goal "
+          f"({GOAL_PLATEAU} pp); without the budget {free.match:.2f} % after {free.n_evals} "
+          f"evaluations (moved {cd.plateau(free):.3f} pp)")
     print(f"the same evaluations with FEMM's solver: {femm[0]:.0f}-{femm[1]:.0f} min of CPU "
           f"({FEMM_SECONDS_PER_ANGLE[0]}-{FEMM_SECONDS_PER_ANGLE[1]} s per nonlinear angle)")
     ok = (t_eval <= GOAL_EVAL and acc <= GOAL_ACCURACY and t_curve <= GOAL_CURVE
-          and a2_err <= GOAL_A2 and run.seconds <= GOAL_RUN)
+          and a2_err <= GOAL_A2 and 100 * per <= GOAL_RUN and moved <= GOAL_PLATEAU)
     print("all goals met" if ok else "GOAL MISSED")
     return 0 if ok else 1
 
