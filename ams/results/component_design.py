@@ -169,11 +169,13 @@ def design_without_budget(recompute: bool = False) -> ComponentDesignRun:
 
 
 def plateau(run: ComponentDesignRun, share: float = PLATEAU_SHARE) -> float:
-    """How far (percentage points) the best match moved over the last ``share`` of the
-    run's evaluations: below :data:`PLATEAU_PP`, the run has converged."""
+    """How far (percentage points) the match of the best point moved over the last
+    ``share`` of the run's evaluations (its range there, from the evaluation before that
+    share on; the best point is the lowest cost, so with the magnet budget its match may
+    also fall): at most :data:`PLATEAU_PP`, the run has converged."""
     h = np.asarray(run.history)
     k = max(int(np.floor((1.0 - share) * h.size)) - 1, 0)
-    return float(h[-1] - h[k])
+    return float(np.ptp(h[k:]))
 
 
 def comparison(recompute: bool = False) -> list[ComponentDesignRun]:

@@ -169,7 +169,7 @@ def test_plateau_is_the_best_matchs_move_over_the_last_quarter():
 
     run = cd.ComponentDesignRun(
         "NOMAD", "smart", np.zeros(1), 95.0, 0.01, np.zeros(1), np.zeros(1), np.zeros(1),
-        np.array([80.0, 90.0, 94.0, 94.5, 95.0, 95.0, 95.0, 95.2]), 8, 0, 1.0, 1.0, 0,
+        np.array([80.0, 90.0, 94.0, 94.5, 95.3, 95.0, 95.0, 95.2]), 8, 0, 1.0, 1.0, 0,
         80.0, "", 1.0, 1.0)
     assert cd.plateau(run) == pytest.approx(0.2)  # from evaluation 6 to 8
-    assert cd.plateau(run, 0.5) == pytest.approx(95.2 - 94.5)
+    assert cd.plateau(run, 0.5) == pytest.approx(95.3 - 94.5)  # a fall counts too
