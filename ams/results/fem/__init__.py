@@ -104,6 +104,18 @@ def slice_torque(target: float = 10.0) -> dict[str, float]:
             "length_mm": 1e3 * target / t2}
 
 
+def femm_m19_tables() -> dict[str, materials.BHCurve]:
+    """FEMM's two M-19 tables, as FEMM's library gives them: "M-19 Steel" (47 points, the
+    package's back iron) and the Metals Handbook "M-19" (33 points, ending in segments of
+    slope mu0), and "M-19 Steel" at 0.1 T steps (its every second point, 24 points)."""
+    steel = materials.load_bh_curve()
+    return {"M-19 Steel (47 points)": steel,
+            "Metals Handbook M-19 (33 points)": materials.load_bh_curve(
+                materials.MATERIALS / "m19_metals_handbook_bh.csv", "M-19 (Metals Handbook)"),
+            "M-19 Steel at 0.1 T (24 points)": materials.BHCurve(
+                "M-19 Steel, 0.1 T steps", steel.b[::2], steel.h[::2], steel.source)}
+
+
 def scorecard_values(recompute: bool = False) -> dict[str, float]:
     """No rows: the FE rows are filled by :mod:`ams.results.fem.verification`."""
     return {}
