@@ -37,7 +37,7 @@ CODE = dsr.CODE + (dsr, fourier, springs, targets, sys.modules[__name__])
 CODE_3D = CODE + (m3d,)
 END_ANGLES = (np.pi / 8, np.pi / 4)  # rotor angles (rad) of the 3D cross-check
 AMPLITUDE = 10.0  # N m, one unit (Sec. 4.1)
-MAIN_EVALS, MAIN_SECONDS = 400, 7200.0  # the NOMAD runs from the smart start (a time cap
+MAIN_EVALS, MAIN_SECONDS = 250, 7200.0  # the NOMAD runs from the smart start (a time cap
 #: for safety only: the budget is in evaluations, so the result does not depend on the load)
 #: Share of the evaluations at the end of a run over which its best match must not move
 #: (by more than PLATEAU_PP percentage points) to count as converged.
@@ -150,8 +150,10 @@ def _cached_run(key: str, wanted, optimiser, start, evals, seconds,
               "seconds": seconds, "mesh": dc.DESIGN_MESH, "tol": dc.DESIGN_TOL}
     if budget is not None:
         inputs["budget"] = repr(budget)
+    # the evaluation log is keyed by everything an evaluation depends on, so a recompute
+    # resumes from it (n_resumed) instead of solving the same candidates again
     return cache.get_or_compute(
-        key, lambda: _run(optimiser, wanted, start, evals, seconds, recompute, budget),
+        key, lambda: _run(optimiser, wanted, start, evals, seconds, False, budget),
         inputs, ComponentDesignRun, code=CODE, recompute=recompute)
 
 
@@ -346,7 +348,7 @@ def scorecard_values(recompute: bool = False) -> dict[str, float]:
             "design.fourth_order_ratio": s.ratio_at_depth,
             "design.min_setting_peak_fe": float(np.max(np.abs(s.series_min))),
             "design.rotor_inertia": rotor_inertia(run)["fe_design"],
-            "design.seconds": 100.0 * run.seconds / max(run.n_evals, 1),
+            "design.seconds": 100.0 * run.seconds / max(run.n_evals - run.n_resumed, 1),
             "design.mesh_error": s.mesh_error,
             "design.magnet_volume_ratio": run.volume / run.budget,
             "design.end_effect_factor": e.factor,
