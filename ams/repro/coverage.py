@@ -117,6 +117,8 @@ OFF_REASONS: dict[str, tuple[str, str]] = {
     "adaptive.rms_reduction_max": ("our reductions at θ_init = 3.3 rad are already 1-2 pp above the paper's (unstated ramp shape)", "adaptive-differ"),
     "adaptive.max_reduction_max": ("the peaks sit in the ramps, whose exact shape the paper does not give", "adaptive-differ"),
     "design.rotor_inertia": ("the radii are ours (the paper gives none): our solid rotor back iron (10-24 mm) carries much of it; Table 1 is the prototype's rotor", "design-inertia"),
+    "fem.nonlinear_solve_seconds": ("the cache was made on a machine shared with other jobs (load average 8-14 on 2 cores); make bench times the solve", "fem-speed"),
+    "fem.nonlinear_curve_seconds": ("the cache was made on a machine shared with other jobs (load average 8-14 on 2 cores); make bench times the curve", "fem-speed"),
     "design.match_change_last_quarter": ("with the budget the lowest-cost point keeps trading match against magnet volume at the end of the run; the run is a snapshot, not converged", "design-convergence"),
     "design.seconds": ("the cache was made on a machine shared with other jobs (load average 8-14 on 2 cores during the run); make bench times one candidate", "design-convergence"),
     "design.magnet_volume_ratio": ("within our fixed geometry limits no design found stores the wanted energy in the Eq. 6 volume; the budget is a penalty", "design-budget"),
