@@ -10,9 +10,9 @@ def _bench():
     # two problems, two solvers, five evaluations; start cost 1, best found 0
     h = np.array([[[1.0, 0.5, 0.2, 0.0, 0.0],    # problem 0, solver A: solves at 4
                    [1.0, 0.05, 0.05, 0.05, 0.05]],  # solver B: within 10 % at 2
-                  [[1.0, 1.0, 1.0, 1.0, 1.0],    # problem 1, solver A: never
-                   [0.9, 0.0, 0.0, 0.0, 0.0]]])  # solver B: at 2
-    return h, np.ones(2)
+                  [[2.0, 2.0, 2.0, 2.0, 2.0],    # problem 1 (start 2, best 1), A: never
+                   [1.9, 1.0, 1.0, 1.0, 1.0]]])  # solver B: at 2
+    return h, np.array([1.0, 2.0])
 
 
 def test_solve_times_follow_the_convergence_test():
