@@ -75,9 +75,11 @@ def main() -> int:
           f"{CURVE_MESH} "
           f"-> {t_curve / GOAL_CURVE:.2f} x goal ({GOAL_CURVE} s); A2 error {a2_err:.3f} % "
           f"-> {a2_err / GOAL_A2:.2f} x goal ({GOAL_A2} %)")
-    per = run.seconds / max(run.n_evals, 1)
+    new = max(run.n_evals - run.n_resumed, 1)  # the rest came from the evaluation log
+    per = run.seconds / new
     femm = [run.n_evals * dc.N_FEM * s / 60 for s in FEMM_SECONDS_PER_ANGLE]
-    print(f"NOMAD design run (cached): {run.n_evals} evaluations in {run.seconds:.0f} s "
+    print(f"NOMAD design run (cached): {run.n_evals} evaluations ({new} solved in the "
+          f"session that made the cache) in {run.seconds:.0f} s "
           f"({per:.2f} s per evaluation, 2 processes), match {run.match:.2f} % "
           f"-> {100 * per / GOAL_RUN:.2f} x goal ({GOAL_RUN:.0f} s per 100 evaluations)")
     moved = cd.plateau(run)
