@@ -109,6 +109,8 @@ COVERAGE: tuple[tuple[str, ...], ...] = (
     ("Sec. 4.2", "sunk magnets: the parasitic 4th order; two units in series", "component_design", "", "reproduced", "", "design.fourth_order_ratio design.min_setting_peak_fe fem.fourth_harmonic_sunk"),
     ("Sec. 2.3, 5.1", "rig settings (control rate, encoder, limits, ramps)", "rig", "", "reproduced", "the model's inputs", "rig.control_rate rig.encoder_cpr rig.torque_limit rig.revolutions rig.ramp_fraction"),
     ("Sec. 5.2", "reductions against the benchmark and the OCP case (RMS up to 71 %)", "rig", "fig-rig-14", "partly", "simulated rig", "experiment.vs_* experiment.benchmark_*"),
+    ("Sec. 5.2", "the benchmark leaves the speed band, the energy reduction grows with speed, the AMS peak against the OCP peak", "rig", "", "partly", "simulated rig, stated settings", "experiment.benchmark_violation_share experiment.energy_reduction_growth experiment.ams_minus_ocp_peak"),
+    ("Sec. 5", "the rig calibrated within physical ranges on three statements, predicting the others", "rig", "", "partly", "calibration and prediction rows", "experiment.calibrated.*"),
     ("Sec. 5.3", "energy saved by the spring per cycle", "rig", "", "partly", "simulated rig", "experiment.energy_saving_*"),
     ("Sec. 5.3", "energy to pre-set the prototype", "springs", "", "reproduced", "", "preset.energy"),
     ("Sec. 5.3", "break-even and setting times of the pre-setting", "rig", "", "partly", "simulated rig", "preset.breakeven_* preset.setting_time_*"),
@@ -210,9 +212,13 @@ OFF_REASONS: dict[str, tuple[str, str]] = {
     "rpm400.rms_reduction": ("the paper gives no horizon N at 400 RPM; ±5 % of N moves it more", "fixed-sensitivity"),
     "adaptive.rms_reduction_max": ("our reductions at θ_init = 3.3 rad are already 1-2 pp above the paper's (unstated ramp shape)", "adaptive-differ"),
     "adaptive.max_reduction_max": ("the peaks sit in the ramps, whose exact shape the paper does not give", "adaptive-differ"),
-    "design.rotor_inertia": ("the fixed envelope's solid rotor back iron (10-24 mm) carries about half of it; Table 1 is the prototype's rotor", "design-inertia"),
-    "design.magnet_volume_ratio": ("in the fixed envelope no design found stores the wanted energy in the Eq. 6 volume; the budget is a penalty", "design-budget"),
-    "design.torque_match": ("the magnet-volume budget we add trades match for magnet (without it our match was above the paper's)", "design-budget"),
+    "design.rotor_inertia": ("the radii are ours (the paper gives none): our solid rotor back iron (10-24 mm) carries much of it; Table 1 is the prototype's rotor", "design-inertia"),
+    "fem.nonlinear_solve_seconds": ("the cache was made on a machine shared with other jobs (load average 8-14 on 2 cores); make bench times the solve", "fem-speed"),
+    "fem.nonlinear_curve_seconds": ("the cache was made on a machine shared with other jobs (load average 8-14 on 2 cores); make bench times the curve", "fem-speed"),
+    "design.match_change_last_quarter": ("with the budget the lowest-cost point keeps trading match against magnet volume at the end of the run; the run is a snapshot, not converged", "design-convergence"),
+    "design.seconds": ("the cache was made on a machine shared with other jobs (load average 8-14 on 2 cores during the run); make bench times one candidate", "design-convergence"),
+    "design.magnet_volume_ratio": ("within our fixed geometry limits no design found stores the wanted energy in the Eq. 6 volume; the budget is a penalty", "design-budget"),
+    "design.torque_match": ("the magnet-volume budget we add trades match for magnet; the same converged search without it matches better than the paper (row design.torque_match_without_budget)", "design-convergence"),
 }
 
 
