@@ -118,7 +118,7 @@ COVERAGE: tuple[tuple[str, ...], ...] = (
     ("(beyond the paper)", "one adaptive spring sized for an envelope", "adaptive_spring", "fig-envelope", "reproduced", "", "envelope.* adaptive.guard_*"),
     ("(beyond the paper)", "optimiser comparison (NOMAD, SciPy) and a two-harmonic profile", "component_design", "", "reproduced", "", "design.seconds design.mesh_error design.magnet_volume_ratio"),
     ("(beyond the paper)", "3D end effects of the designed unit (magpylib)", "component_design", "", "reproduced", "", "design.end_effect_*"),
-    ("(beyond the paper)", "the simulated rig's own checks and iterative learning control", "rig", "fig-rig-ilc", "reproduced", "", "rig.energy_* rig.ocp_* rig.ilc_*"),
+    ("(beyond the paper)", "the simulated rig's own checks and iterative learning control", "rig", "fig-rig-ilc", "reproduced", "", "rig.energy_* rig.ocp_* rig.closed_loop_* rig.ilc_*"),
     ("(beyond the paper)", "convex sizing and a certified bound", "convex", "fig-convex-budget", "reproduced", "", "convex.*"),
     ("(beyond the paper)", "a design tool for your own machine", "your_machine", "fig-machine-rms", "reproduced", "", "machine.*"),
 )
