@@ -24,6 +24,16 @@ its unit and the bound:
   R. M. Bozorth, *Ferromagnetism*, Van Nostrand 1951; J. M. D. Coey, *Magnetism and
   Magnetic Materials*, Cambridge 2010); a B-H curve above 2.5 T is not in tesla, or its
   columns are swapped.
+* **Encoder resolution** (:func:`check_encoder`). A drive estimating speed from the
+  difference of an incremental encoder's count over one sample (the "M method" of
+  speed measurement: T. Ohmae, T. Matsuda, K. Kamiyama, M. Tachikawa, "A
+  microprocessor-controlled high-accuracy wide-range speed regulator for motor drives",
+  IEEE Trans. Ind. Electron. 29(3), 1982, pp. 207-211) sees ``omega cpr / (2 pi rate)``
+  counts per sample at speed ``omega``; its speed step is one count per sample, a share
+  ``1 / counts`` of the speed. Below :data:`MIN_COUNTS_PER_SAMPLE` at the run's regime
+  speed (its largest reference speed; a run from rest passes through lower speeds on
+  its ramps) the step exceeds the speed itself, most samples read zero counts and the
+  speed loop acts on quantisation noise: refused.
 * **Resources** (:data:`MAX_STARTS`, :data:`MAX_TABLE_ROWS`, :data:`MAX_AMPLITUDE`): bounds
   of what a run can finish in minutes, named in the messages.
 """
@@ -43,6 +53,9 @@ NYQUIST = 2
 FIT_RESIDUAL_SHARE = 0.10
 #: Largest saturation polarisation J = B - mu0 H of a soft iron, T.
 MAX_POLARISATION = 2.5
+#: Fewest encoder counts per controller sample at a run's regime speed (one count: the
+#: speed estimate's step no larger than the speed).
+MIN_COUNTS_PER_SAMPLE = 1.0
 #: Largest multistart count of an OCP (each start is one NLP solve of seconds).
 MAX_STARTS = 1000
 #: Largest number of rows of a load table (one revolution; the fit costs O(n log n),
@@ -127,3 +140,24 @@ def check_count(name: str, value: int, bound: int, why: str) -> None:
     """Refuse a count above ``bound``, naming the bound and ``why`` it exists."""
     if value > bound:
         raise ValueError(f"{name} = {value!r} is above the bound {bound:g} ({why})")
+
+
+def counts_per_sample(speed: float, cpr: int, rate: float) -> float:
+    """Encoder counts per sample at ``speed`` (rad/s) for ``cpr`` counts per revolution
+    read at ``rate`` (Hz): ``|omega| cpr / (2 pi rate)``."""
+    return abs(speed) * cpr / (2 * np.pi * rate)
+
+
+def check_encoder(cpr: int, rate: float, speed: float) -> None:
+    """Refuse an encoder of ``cpr`` counts per revolution read at ``rate`` Hz that gives
+    fewer than :data:`MIN_COUNTS_PER_SAMPLE` counts per sample at the regime ``speed``
+    (rad/s; see the module text)."""
+    counts = counts_per_sample(speed, cpr, rate)
+    if counts < MIN_COUNTS_PER_SAMPLE:
+        need = int(np.ceil(MIN_COUNTS_PER_SAMPLE * 2 * np.pi * rate / abs(speed)))
+        raise ValueError(
+            f"cpr = {cpr!r} (counts per revolution) read at rate = {rate:g} Hz gives "
+            f"{counts:.3g} counts per sample at the run's regime speed {abs(speed):.4g} rad/s, "
+            f"fewer than {MIN_COUNTS_PER_SAMPLE:g}: the speed estimate's step of one count per "
+            "sample is larger than the speed, most samples read no count and the speed loop "
+            f"acts on quantisation noise; use cpr >= {need} (the paper's rig: 8192)")

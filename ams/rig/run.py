@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core import metrics
+from ..core import limits, metrics
 from ..core.checks import check_bool, check_instance, check_integer, check_number, check_vector
 from ..core.params import Setup, default_setup
 from ..drivetrain import sim
@@ -33,8 +33,12 @@ from .model_link import EXPERIMENT_TORQUE_LIMIT
 from .plant import Mismatches
 
 #: Speed-loop crossover (Hz) and the inertia it is designed for (kg m^2): motor +
-#: crank + spring rotor + the load at a mid transmission ratio (r^2 ~ 0.15).
-DEFAULT_BANDWIDTH = 15.0
+#: crank + spring rotor + the load at a mid transmission ratio (r^2 ~ 0.15). The paper
+#: gives no bandwidth but says the benchmark's peak torque reaches the motor's 28.7 N m
+#: at the higher speeds (Sec. 5.2); 25 Hz is the smallest crossover on a 5 Hz grid at
+#: which the benchmark at 600 RPM saturates on the rig with its mismatches (at 20 Hz its
+#: peak stays near 27 N m; pinned by tests/rig/test_rig_defaults.py).
+DEFAULT_BANDWIDTH = 25.0
 NOMINAL_INERTIA = 0.012
 
 
@@ -125,6 +129,9 @@ def run_rig(reference: np.ndarray, feedforward: np.ndarray, design: tuple[float,
             check_instance(name, value, kind)
     check_bool("feedback", feedback)
     st = settings if settings is not None else RigSettings()
+    regime = float(np.max(np.abs(reference)))
+    if feedback and regime > 0:  # the speed loop reads the encoder (a held reference: no speed)
+        limits.check_encoder(st.cpr, st.rate, regime)
     s = setup if setup is not None else default_setup()
     ref = np.asarray(reference, dtype=float)
     ff = np.asarray(feedforward, dtype=float)

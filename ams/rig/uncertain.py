@@ -4,7 +4,8 @@ statements of Sec. 5.2-5.3 computed from the four cases of Table 5 run on a rig 
 those parameters.
 
 The parameters (:data:`PARAMETERS`; the nominal values are those of the uncalibrated
-rig, :data:`~ams.rig.plant.ALL_MISMATCHES` with a 15 Hz speed loop):
+rig, :data:`~ams.rig.plant.ALL_MISMATCHES` with the 25 Hz speed loop at which the benchmark
+saturates, :data:`~ams.rig.run.DEFAULT_BANDWIDTH`):
 
 * ``bandwidth`` -- speed-loop crossover (Hz). The paper gives none. A drive sampling at
   4 kHz places its speed loop one to two decades below the rate; 5-40 Hz.

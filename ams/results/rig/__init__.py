@@ -218,7 +218,7 @@ class SensitivityTable:
 
 
 #: Speed-loop bandwidths (Hz) of the sensitivity table, all mismatches on.
-SENSITIVITY_BANDWIDTHS = (10.0, 25.0)
+SENSITIVITY_BANDWIDTHS = (15.0, 20.0, 35.0)
 
 
 def sensitivity_settings() -> list[tuple[str, Mismatches, float]]:
