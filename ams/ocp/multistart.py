@@ -8,10 +8,17 @@ from typing import Any
 
 import numpy as np
 
-from ..core.checks import check_instance, check_integer, check_sequence, check_vector
+from ..core.checks import (
+    check_choice,
+    check_instance,
+    check_integer,
+    check_sequence,
+    check_vector,
+)
 from ..core.params import Setup
 from .bounds import design_bounds
 from .diagnose import refuse_infeasible
+from .fatrop import fatrop_solver_for
 from .guess import inverse_dynamics_guess, start_designs, warm_guess
 from .problem import OcpConfig, OcpResult, OcpSolveError
 from .solution import make_result
@@ -22,14 +29,32 @@ from .solver import solver_for
 WARM_MAX_ITER = 150
 
 
+#: The solver switch of :func:`solve` and :func:`solve_starts`: "ipopt" (the
+#: reference, :mod:`ams.ocp.solver`), "fatrop" (:mod:`ams.ocp.fatrop`; a failed
+#: solve is a failed start) or "fatrop+ipopt" (fatrop, and IPOPT from the same start
+#: where fatrop fails).
+SOLVERS = ("ipopt", "fatrop", "fatrop+ipopt")
+
+
 def _solve_start(config: OcpConfig, design0: np.ndarray, guess: np.ndarray | None,
-                 setup: Setup | None, compile: bool, max_iter: int | None = None) -> dict:
+                 setup: Setup | None, compile: bool, max_iter: int | None = None,
+                 solver: str = "ipopt") -> dict:
     """One start: returns a report dict (with w if it succeeded)."""
-    solver = solver_for(config, setup, compile)
     w0 = guess if guess is not None else inverse_dynamics_guess(config, design0, setup)
     report: dict[str, Any] = {"design0": [float(x) for x in design0]}
     try:
-        w, stats = solver.solve(config, w0, max_iter=max_iter)
+        if solver == "ipopt":
+            w, stats = solver_for(config, setup, compile).solve(config, w0, max_iter=max_iter)
+        else:
+            report["solver"] = "fatrop"
+            try:
+                w, stats = fatrop_solver_for(config, setup).solve(config, w0, max_iter=max_iter)
+            except OcpSolveError as exc:
+                if solver != "fatrop+ipopt":
+                    raise
+                report.update(solver="ipopt", fatrop_status=exc.status)
+                w, stats = solver_for(config, setup, compile).solve(config, w0,
+                                                                    max_iter=max_iter)
     except OcpSolveError as exc:
         report.update(status=exc.status, success=False, message=str(exc))
         return report
@@ -41,7 +66,7 @@ def _solve_start(config: OcpConfig, design0: np.ndarray, guess: np.ndarray | Non
 
 
 def _multistart_shared(config: OcpConfig, designs: list[np.ndarray], setup: Setup | None,
-                       compile: bool, n_jobs: int) -> list[dict]:
+                       compile: bool, n_jobs: int, solver: str = "ipopt") -> list[dict]:
     """Run the starts of a multistart in this process and ``n_jobs - 1`` worker
     processes at once: this process takes starts from the front of the list, a driver
     thread per worker feeds it one start at a time from the back (CasADi releases
@@ -67,7 +92,7 @@ def _multistart_shared(config: OcpConfig, designs: list[np.ndarray], setup: Setu
         try:
             while (i := take(front=False)) is not None:
                 reports[i] = executor.submit(_solve_start, config, designs[i], None, setup,
-                                             compile).result()
+                                             compile, None, solver).result()
         except BaseException as exc:  # re-raised in the calling thread
             errors.append(exc)
 
@@ -75,7 +100,7 @@ def _multistart_shared(config: OcpConfig, designs: list[np.ndarray], setup: Setu
     for t in drivers:
         t.start()
     while (i := take(front=True)) is not None:
-        reports[i] = _solve_start(config, designs[i], None, setup, compile)
+        reports[i] = _solve_start(config, designs[i], None, setup, compile, None, solver)
     for t in drivers:
         t.join()
     if errors:
@@ -84,12 +109,15 @@ def _multistart_shared(config: OcpConfig, designs: list[np.ndarray], setup: Setu
 
 
 def solve_starts(config: OcpConfig, setup: Setup | None = None, compile: bool = True,
-                 designs: list[np.ndarray] | None = None) -> list[OcpResult | None]:
+                 designs: list[np.ndarray] | None = None, solver: str = "ipopt"
+                 ) -> list[OcpResult | None]:
     """Every start of :func:`solve`'s multistart (or the given start ``designs``)
     solved on its own, in this process: one solution per start (its ``starts`` lists
     that start only), None where IPOPT failed. For callers that follow each start
-    further, e.g. up a ladder of spring amplitudes (:mod:`ams.adaptive.envelope`)."""
+    further, e.g. up a ladder of spring amplitudes (:mod:`ams.adaptive.envelope`).
+    ``solver``: one of :data:`SOLVERS`."""
     check_instance("config", config, OcpConfig)
+    check_choice("solver", solver, SOLVERS)
     lo, hi = design_bounds(config)
     if designs is not None:
         designs = [check_vector(f"designs[{i}]", d0, size=lo.size)
@@ -100,7 +128,7 @@ def solve_starts(config: OcpConfig, setup: Setup | None = None, compile: bool = 
     out: list[OcpResult | None] = []
     for d0 in designs:
         d0 = np.asarray(d0, float)
-        report = _solve_start(config, np.clip(d0, lo, hi), None, setup, compile)
+        report = _solve_start(config, np.clip(d0, lo, hi), None, setup, compile, None, solver)
         public = {k: v for k, v in report.items() if k not in ("w", "stats", "message")}
         out.append(make_result(config, report["w"], report["stats"], [public], setup)
                    if report["success"] else None)
@@ -109,7 +137,7 @@ def solve_starts(config: OcpConfig, setup: Setup | None = None, compile: bool = 
 
 def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
           warm_start: OcpResult | None = None, compile: bool = True,
-          warm_max_iter: int = WARM_MAX_ITER) -> OcpResult:
+          warm_max_iter: int = WARM_MAX_ITER, solver: str = "ipopt") -> OcpResult:
     """Solve the co-design OCP of ``config`` (Eq. 7-9; multistart over the spring
     phase when the design is free) and return the best solution.
 
@@ -122,12 +150,14 @@ def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
     single solve instead of the multistart, of at most ``warm_max_iter`` IPOPT
     iterations (a guess that needs more is a poor one: callers such as the sweep fall
     back to the multistart, which is then faster). ``n_jobs`` > 1 runs the
-    starts in that many processes (this one and ``n_jobs - 1`` workers). Raises
+    starts in that many processes (this one and ``n_jobs - 1`` workers). ``solver``:
+    one of :data:`SOLVERS` (IPOPT by default, the reference). Raises
     :class:`~ams.ocp.problem.OcpSolveError` (with the statuses) if no start succeeds.
     """
     n_jobs, warm_max_iter = (check_integer(name, value, low=1, high=10**6) for name, value in
                              (("n_jobs", n_jobs), ("warm_max_iter", warm_max_iter)))
     check_instance("config", config, OcpConfig)
+    check_choice("solver", solver, SOLVERS)
     if warm_start is not None:
         check_instance("warm_start", warm_start, OcpResult)
         size = np.asarray(warm_start.torque).size
@@ -140,13 +170,14 @@ def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
     if warm_start is not None:
         design0 = np.clip(warm_start.design, *design_bounds(config))
         w0 = warm_guess(config, design0, warm_start.theta, warm_start.omega, warm_start.torque)
-        reports = [_solve_start(config, design0, w0, setup, compile, warm_max_iter)]
+        reports = [_solve_start(config, design0, w0, setup, compile, warm_max_iter, solver)]
     else:
         designs = start_designs(config)
         if n_jobs > 1 and len(designs) > 1:
-            reports = _multistart_shared(config, designs, setup, compile, n_jobs)
+            reports = _multistart_shared(config, designs, setup, compile, n_jobs, solver)
         else:
-            reports = [_solve_start(config, d0, None, setup, compile) for d0 in designs]
+            reports = [_solve_start(config, d0, None, setup, compile, None, solver)
+                       for d0 in designs]
     ok = [r for r in reports if r["success"]]
     public = [{k: v for k, v in r.items() if k not in ("w", "stats", "message")}
               for r in reports]

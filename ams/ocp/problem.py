@@ -41,10 +41,10 @@ MAX_INTERVALS = 200_000
 
 
 class OcpSolveError(RuntimeError):
-    """IPOPT did not solve the OCP; ``status`` is IPOPT's return status."""
+    """IPOPT (or ``solver``) did not solve the OCP; ``status`` is its return status."""
 
-    def __init__(self, status: str, message: str = "") -> None:
-        super().__init__(f"IPOPT failed: {status}{'; ' + message if message else ''}")
+    def __init__(self, status: str, message: str = "", solver: str = "IPOPT") -> None:
+        super().__init__(f"{solver} failed: {status}{'; ' + message if message else ''}")
         self.status = status
 
 

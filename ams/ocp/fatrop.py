@@ -1,0 +1,184 @@
+"""A fatrop solver of the co-design OCP (Eq. 7-8), the alternative to the IPOPT one
+of :mod:`ams.ocp.solver`: the same problem in the stage form of :mod:`.stages`,
+solved by fatrop's Riccati-based interior point (CasADi's ``"fatrop"`` nlpsol
+plugin, manual stage structure), built once per structure like the IPOPT solver.
+
+fatrop takes no user derivative functions, so the stage form's exact sparse
+functions (:mod:`ams.core.stagewise`) are compiled into one C library under the
+names CasADi's solver asks its NLP for (``nlp_f``, ``nlp_g``, ``nlp_grad_f``,
+``nlp_jac_g``, ``nlp_grad``, ``nlp_hess_l``): a compiled NLP answers those from the
+library. A solve that fatrop does not report as successful (or that throws) raises
+:class:`~ams.ocp.problem.OcpSolveError` like a failed IPOPT solve: its last iterate
+is never returned.
+
+Measured on the paper's problem (600 RPM, N = 2100) against the IPOPT solver, side
+by side in one process: the same optimum (cost to 2e-8, design to 3e-7, relative),
+but 32-41 fatrop iterations where IPOPT takes 19-26, and fatrop's search direction
+(the Riccati recursion over 2100 stages with 5 states and 3 controls) alone takes
+1.6-2.6 times IPOPT's whole solve: a solve takes 3-5 times as long. This solver is
+kept as an independent check of the IPOPT one, not as the default.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+from functools import cache
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from ..core import jit, stagewise
+from ..core.params import Setup, setup_or_default
+from ..drivetrain.model import DrivetrainConfig
+from .bounds import constraint_bounds
+from .problem import OcpConfig, OcpSolveError
+from .stages import StageLayout, objective, stage_form_function
+from .transcription import Layout, nlp_parameters, variable_bounds
+
+#: fatrop's settings: IPOPT's tolerance and iteration limit (:data:`ams.ocp.solver.IPOPT_OPTIONS`).
+FATROP_OPTIONS = {"tol": 1e-8, "max_iter": 1000, "print_level": 0}
+#: Name of the compiled stage-form library (its file name adds a hash of the key).
+LIBRARY = "ams_fatrop"
+_NAMES = ("nlp", "nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_grad", "nlp_hess_l")
+
+
+def _nlp_functions(nlp: stagewise.StagewiseNlp) -> list[ca.Function]:
+    """The functions CasADi's nlpsol asks a compiled NLP for, from the stage form's
+    exact sparse pieces (the Lagrangian Hessian as a full symmetric matrix)."""
+    w, p = nlp.nlp["x"], nlp.nlp["p"]
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", nlp.n_g)
+    f, g = nlp.nlp["f"], nlp.nlp["g"]
+    _, grad = nlp.grad_f(w, p)
+    _, jac = nlp.jac_g(w, p)
+    upper = nlp.hess_lag(w, p, lam_f, lam_g)
+    hess = upper + upper.T - ca.diag(ca.diag(upper))
+    grad_l = lam_f * grad + ca.mtimes(jac.T, lam_g)
+    xp, lam = ["x", "p"], ["x", "p", "lam_f", "lam_g"]
+    return [ca.Function("nlp", [w, p], [f, g], xp, ["f", "g"]),
+            ca.Function("nlp_f", [w, p], [f], xp, ["f"]),
+            ca.Function("nlp_g", [w, p], [g], xp, ["g"]),
+            ca.Function("nlp_grad_f", [w, p], [grad], xp, ["grad_f_x"]),
+            ca.Function("nlp_jac_g", [w, p], [g, jac], xp, ["g", "jac_g_x"]),
+            ca.Function("nlp_grad", [w, p, lam_f, lam_g],
+                        [f, g, grad_l, ca.MX.zeros(p.sparsity())], lam,
+                        ["f", "g", "grad_gamma_x", "grad_gamma_p"]),
+            ca.Function("nlp_hess_l", [w, p, lam_f, lam_g], [grad_l, hess], lam,
+                        ["grad_gamma_x", "hess_gamma_x_x"])]
+
+
+@dataclass
+class FatropSolver:
+    """A fatrop solver for one NLP structure (horizon ``n``, ``sample_time`` s, the
+    drivetrain's structure, speed-bound ``basis``), built once and reused; the same
+    ``solve`` as :class:`ams.ocp.solver.OcpSolver`. ``build_time`` in s."""
+
+    n: int
+    sample_time: float
+    drivetrain: DrivetrainConfig
+    oracle: ca.Function
+    options: dict
+    layout: Layout
+    stages: StageLayout
+    n_rows: int
+    build_time: float
+    basis: str = "time"
+    solvers: dict = field(default_factory=dict)
+
+    def _solver(self, max_iter: int | None) -> ca.Function:
+        key = FATROP_OPTIONS["max_iter"] if max_iter is None else int(max_iter)
+        if key not in self.solvers:
+            opts = dict(self.options, fatrop=dict(FATROP_OPTIONS, max_iter=key))
+            self.solvers[key] = ca.nlpsol("ams_ocp_fatrop", "fatrop", self.oracle, opts)
+        return self.solvers[key]
+
+    def solve(self, config: OcpConfig, guess: np.ndarray, max_iter: int | None = None
+              ) -> tuple[np.ndarray, dict]:
+        """Solve for the bounds of ``config`` from the transcription's initial guess
+        w0 (:class:`~ams.ocp.transcription.Layout`); return (w, stats) in the
+        transcription's layout, stats as IPOPT's (``return_status``, ``iter_count``,
+        ``wall`` s, ``cost``, the ``t_wall_*`` of the function evaluations) plus
+        fatrop's own times (``fatrop``). Raises
+        :class:`~ams.ocp.problem.OcpSolveError` unless fatrop reports success, and
+        ``ValueError`` if ``config`` has another structure than this solver."""
+        structure = dataclasses.replace(config.drivetrain(), theta_init=0.0)
+        if (config.n, config.sample_time, structure, config.bounds.basis) != (
+                self.n, self.sample_time, self.drivetrain, self.basis):
+            raise ValueError(f"config (N = {config.n}, {structure}, {config.bounds.basis} "
+                             f"bounds) does not match this solver (N = {self.n}, "
+                             f"{self.drivetrain}, {self.basis} bounds)")
+        lbw, ubw = variable_bounds(config, self.layout)
+        lo, hi = self.stages.bounds_from_layout(self.layout, lbw, ubw)
+        lbg, ubg = self._row_bounds(config)
+        v0 = np.clip(self.stages.from_layout(self.layout, np.clip(guess, lbw, ubw)), lo, hi)
+        solver = self._solver(max_iter)
+        t0 = time.perf_counter()
+        where = f"rpm={config.rpm}, theta_init={config.theta_init}, spring={config.spring.name}"
+        try:
+            sol = solver(x0=v0, lbx=lo, ubx=hi, lbg=lbg, ubg=ubg, p=nlp_parameters(config))
+        except RuntimeError as exc:  # fatrop throws on some failures (e.g. NaN steps)
+            raise OcpSolveError("fatrop exception", f"{where}; {str(exc)[-200:]}",
+                                solver="fatrop") from exc
+        stats: dict[str, Any] = dict(solver.stats())
+        stats["wall"] = time.perf_counter() - t0
+        code = stats.get("return_status", "unknown")
+        if not stats.get("success", False):
+            raise OcpSolveError(f"fatrop return status {code}", where, solver="fatrop")
+        stats["return_status"] = "Solve_Succeeded"
+        w = self.stages.to_layout(self.layout, np.asarray(sol["x"]).ravel())
+        u = w[self.layout.torque()]
+        ts = config.sample_time
+        # the transcription's cost (Eq. 8a times Ts) at the solution
+        stats["cost"] = float(ts * np.sum(u**2) + config.alpha / ts * np.sum(np.diff(u) ** 2))
+        return w, stats
+
+    def _row_bounds(self, config: OcpConfig) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of the stage form's rows: 0 on the gaps, the transcription's on its
+        own stage rows."""
+        n_gap = self.stages.n_x
+        lbg, ubg = (np.broadcast_to(np.asarray(b, float), (config.n * (self.n_rows - n_gap),))
+                    .reshape(config.n, -1) for b in constraint_bounds(config))
+        zeros = np.zeros((config.n, n_gap))
+        return (np.hstack([zeros, lbg]).ravel(), np.hstack([zeros, ubg]).ravel())
+
+
+@cache
+def build_fatrop_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig,
+                        setup: Setup | None = None, basis: str = "time") -> FatropSolver:
+    """Build (once per structure, then cached in this process) the fatrop solver of
+    the OCP (Eq. 7-8) with N = n intervals of ``sample_time`` s and speed bounds in
+    ``basis``; its compiled library is cached on disk (:mod:`ams.core.jit`).
+    ``drivetrain.theta_init`` is ignored: theta_init is an NLP parameter."""
+    s = setup_or_default(setup)
+    t0 = time.perf_counter()
+    dconf = dataclasses.replace(drivetrain, theta_init=0.0)
+    stages = StageLayout(n, dconf.spring.n_design)
+    stage = stage_form_function(dconf, s, sample_time, basis)
+    args = (stage, stages.stage_index(), stages.n_w, np.zeros((1, n)), stage.size1_in(2))
+    cost = objective(stages, sample_time)
+    key = "fatrop " + stagewise.horizon_key(*args, objective=cost)
+    lib = jit.library_path(LIBRARY, key)
+    if jit.load_library(lib, _NAMES[:1]) is None:
+        nlp = stagewise.build(*args, compile=False, objective=cost)
+        if jit.compile_library(_nlp_functions(nlp), LIBRARY, key) is None:
+            raise RuntimeError("the fatrop solver needs a C compiler (gcc or cc)")
+    oracle = ca.external("nlp", str(lib))
+    n_rows = stage.size1_out(1)
+    options = {"structure_detection": "manual", **stages.structure(),
+               "ng": [n_rows - stages.n_x] * n + [0], "print_time": False,
+               "calc_lam_p": False}
+    solver = FatropSolver(n=n, sample_time=sample_time, drivetrain=dconf, oracle=oracle,
+                          options=options, layout=Layout(n, dconf.spring.n_design),
+                          stages=stages, n_rows=n_rows, build_time=0.0, basis=basis)
+    solver._solver(None)
+    solver.build_time = time.perf_counter() - t0
+    return solver
+
+
+def fatrop_solver_for(config: OcpConfig, setup: Setup | None = None) -> FatropSolver:
+    """The (cached) fatrop solver of Eq. 7-8 for the structure of ``config``."""
+    dconf = dataclasses.replace(config.drivetrain(), theta_init=0.0)
+    return build_fatrop_solver(config.n, config.sample_time, dconf, setup_or_default(setup),
+                               config.bounds.basis)
