@@ -17,12 +17,13 @@ import time
 import numpy as np
 
 from ams import ocp
-from ams.ocp import guess
+from ams.ocp import fatrop, guess
 from ams.ocp import solver as ocp_solver
 from ams.springs.kinds import NoSpring
 
 GOAL_SOLVE = 0.23  # s, one co-design solve (solver built)
 GOAL_MULTISTART = 1.5  # s, 5 starts in 2 processes, repeated call
+GOAL_FATROP = 0.4  # fatrop solve / IPOPT solve (same start, side by side in one process)
 
 
 def load() -> str:
@@ -70,6 +71,51 @@ def _starts(cfg: ocp.OcpConfig, solver: ocp_solver.OcpSolver, label: str) -> flo
     return med
 
 
+def _fatrop_split(stats: dict) -> tuple[float, float]:
+    """fatrop's function evaluations and search direction (its Riccati recursion), s."""
+    times = stats["fatrop"]
+    evals = sum(v for k, v in times.items() if k.startswith("eval_") and k.endswith("_time"))
+    return evals, times["compute_sd_time"]
+
+
+def side_by_side(cfg: ocp.OcpConfig, ipopt: ocp_solver.OcpSolver) -> float:
+    """The multistart's starts solved by IPOPT and by fatrop in turn (:data:`REPEATS`
+    times each, interleaved, so that both see the same load); print both solvers'
+    time split, iterations and optima; return the ratio of the medians of each
+    start's fastest solve (fatrop / IPOPT)."""
+    t0 = time.perf_counter()
+    fat = fatrop.fatrop_solver_for(cfg)
+    print(f"fatrop solver build: {time.perf_counter() - t0:.1f} s (library compiled once per "
+          f"horizon and cached; CasADi's fatrop set-up of the {cfg.n} stages is paid per "
+          f"process) ({load()})")
+    best: dict[str, list[float]] = {"ipopt": [], "fatrop": []}
+    for d0 in guess.start_designs(cfg):
+        w0 = guess.inverse_dynamics_guess(cfg, d0)
+        runs: dict[str, list[tuple[float, np.ndarray, dict]]] = {"ipopt": [], "fatrop": []}
+        for _ in range(REPEATS):
+            for name, solver in (("ipopt", ipopt), ("fatrop", fat)):
+                w, stats = solver.solve(cfg, w0)
+                runs[name].append((stats["wall"], w, stats))
+        (t_i, w_i, s_i), (t_f, w_f, s_f) = (min(runs[n], key=lambda r: r[0]) for n in best)
+        best["ipopt"].append(t_i)
+        best["fatrop"].append(t_f)
+        ev_i, rest_i = _split(s_i)
+        ev_f, sd_f = _fatrop_split(s_f)
+        other_f = s_f["wall"] - ev_f - sd_f
+        d_rel = np.max(np.abs(w_f[:2] - w_i[:2]) / np.abs(w_i[:2]))
+        print(f"  start p0 = ({d0[0]:.2f}, {d0[1]:.2f}): IPOPT {t_i:.3f} s, "
+              f"{s_i['iter_count']} it (evaluations {ev_i:.3f} s, IPOPT + MUMPS {rest_i:.3f} s)"
+              f" | fatrop {t_f:.3f} s, {s_f['iter_count']} it (evaluations "
+              f"{ev_f:.3f} s, search direction {sd_f:.3f} s, other {other_f:.3f} s) | cost "
+              f"rel. diff {abs(s_f['cost'] / s_i['cost'] - 1):.1e}, design {d_rel:.1e}")
+    ratio = float(np.median(best["fatrop"]) / np.median(best["ipopt"]))
+    print(f"co-design solve, fatrop vs IPOPT side by side (median over the starts of the "
+          f"fastest of {REPEATS}): {np.median(best['fatrop']):.3f} s vs "
+          f"{np.median(best['ipopt']):.3f} s, ratio {ratio:.2f} -> ratio to goal "
+          f"({GOAL_FATROP}) {ratio / GOAL_FATROP:.2f} ({load()})")
+    return ratio
+
+
 def main() -> None:
     cfg = ocp.OcpConfig()
     dconf = dataclasses.replace(cfg.drivetrain(), theta_init=0.0)
@@ -79,6 +125,7 @@ def main() -> None:
           f" {solver.layout.n_w} variables; compiled once per horizon and stage structure,"
           f" about 1.5 s, then loaded from .cache/ams_jit)")
     _starts(cfg, solver, "horizon's compiled library")
+    side_by_side(cfg, solver)
     none = dataclasses.replace(cfg, spring=NoSpring())
     w, stats = solver.solve(none, guess.inverse_dynamics_guess(none, np.zeros(2)))
     print(f"no-spring solve (same solver, design fixed by bounds): {stats['wall']:.3f} s,"

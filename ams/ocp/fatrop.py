@@ -127,7 +127,9 @@ class FatropSolver:
         if not stats.get("success", False):
             raise OcpSolveError(f"fatrop return status {code}", where, solver="fatrop")
         stats["return_status"] = "Solve_Succeeded"
-        w = self.stages.to_layout(self.layout, np.asarray(sol["x"]).ravel())
+        # onto the bounds, which the interior point relaxes by 1e-8 (relative), as
+        # CasADi does for IPOPT's solution
+        w = np.clip(self.stages.to_layout(self.layout, np.asarray(sol["x"]).ravel()), lbw, ubw)
         u = w[self.layout.torque()]
         ts = config.sample_time
         # the transcription's cost (Eq. 8a times Ts) at the solution
