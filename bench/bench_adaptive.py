@@ -9,6 +9,7 @@ the load."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import subprocess
@@ -17,6 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from ams import ocp
 from ams.adaptive import envelope
 from ams.results import adaptive_spring as ad
 
@@ -75,5 +77,42 @@ def main() -> None:
           f"({GOAL_ENVELOPE:.0f} s) {wall / GOAL_ENVELOPE:.2f} ({load()})")
 
 
+def fatrop_robustness(amplitudes: tuple[float, ...] = (ad.ENVELOPE_AMPLITUDES[0],
+                                                      ad.ENVELOPE_AMPLITUDES[-1])) -> None:
+    """The envelope's cold starts (every point, the multistart's starts, at the
+    smallest and the largest unit amplitude) solved by IPOPT and by fatrop: how many
+    reach the point's best (cost within 1e-6, relative, of the best of both), how
+    many fail, and the wall time of each solver (``python bench/bench_adaptive.py
+    fatrop``; not part of ``make bench``: some 20 min)."""
+    points = [ad.base_config(r, t) for t in ad.ENVELOPE_THETAS for r in ad.ENVELOPE_RPMS]
+    tally = {name: {"best": 0, "failed": 0, "wall": 0.0} for name in ("ipopt", "fatrop")}
+    starts = 0
+    for a in amplitudes:
+        kind = envelope.adaptive_spring(float(a))
+        for point in points:
+            config = dataclasses.replace(point, spring=kind, design=None)
+            out = {}
+            for name in tally:
+                t0 = time.perf_counter()
+                out[name] = ocp.solve_starts(config, solver=name)
+                tally[name]["wall"] += time.perf_counter() - t0
+            best = min(r.cost for rs in out.values() for r in rs if r is not None)
+            for name, rs in out.items():
+                tally[name]["failed"] += sum(r is None for r in rs)
+                tally[name]["best"] += sum(r is not None and r.cost <= best * (1 + 1e-6)
+                                           for r in rs)
+            starts += len(out["ipopt"])
+    for name, t in tally.items():
+        print(f"envelope's cold starts ({starts}: {len(points)} points x "
+              f"{ad.base_config().starts} starts x A = {amplitudes} N m), {name}: "
+              f"{t['best']} reach the point's best, {t['failed']} fail, "
+              f"{t['wall']:.1f} s ({load()})")
+    print(f"fatrop / IPOPT wall time over these starts: "
+          f"{tally['fatrop']['wall'] / tally['ipopt']['wall']:.2f}")
+
+
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:] == ["fatrop"]:
+        fatrop_robustness()
+    else:
+        main()

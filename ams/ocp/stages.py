@@ -27,6 +27,7 @@ the transcription's, with the same cost: the optima are the same.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import casadi as ca
@@ -149,7 +150,7 @@ def stage_form_function(dconf: DrivetrainConfig, setup: Setup, ts: float, basis:
     return ca.Function("ams_interval_stage_form", [v, d, par], [ca.SX(0), ca.vertcat(gap, rows)])
 
 
-def objective(layout: StageLayout, ts: float):  # type: ignore[no-untyped-def]
+def objective(layout: StageLayout, ts: float) -> Callable[[ca.MX, ca.MX], ca.MX]:
     """Eq. 8a's cost times Ts in the stage form, ``Ts sum_k T_k^2 + alpha/Ts
     sum_{k>=1} (T_k - s_k)^2`` with alpha = P[1] (s^2)."""
     idx = layout.torque().tolist()
