@@ -1,6 +1,8 @@
 """Speed of the co-design OCP: one solve at 600 RPM (N = 2100) with the horizon's
 compiled NLP library (the solver built) and with the per-stage functions mapped by
-CasADi (what a first solve at a new N uses), and a 5-start multistart in 2 processes
+CasADi (what a first solve at a new N uses), the multistart's starts solved by fatrop
+beside IPOPT (:mod:`ams.ocp.fatrop`, ratio to IPOPT against its goal), and a 5-start
+multistart in 2 processes
 (the first call of a fresh process included). Prints times and their ratio to the
 goals (ratio <= 1 meets the goal) and the machine's load (1-minute average). Not a
 test: timings depend on the machine's load."""

@@ -10,6 +10,9 @@ the modules behind them trust the checked settings. One concept per module:
 * :mod:`~ams.ocp.bounds` -- speed, torque and design bounds (Eq. 8b-8e);
 * :mod:`~ams.ocp.transcription` -- the NLP (trapezoidal multiple shooting, Eq. 7b);
 * :mod:`~ams.ocp.solver` -- its IPOPT solver, built once per structure;
+* :mod:`~ams.ocp.stages`, :mod:`~ams.ocp.fatrop` -- the same NLP in a stage form and
+  its fatrop solver (``solve(..., solver="fatrop")``; IPOPT is the reference and the
+  default);
 * :mod:`~ams.ocp.guess` -- initial guesses and the multistart's designs;
 * :mod:`~ams.ocp.solution` -- the result with the Table 3 figures of merit;
 * :mod:`~ams.ocp.multistart` -- :func:`solve`, :func:`solve_starts`;

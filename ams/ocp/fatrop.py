@@ -11,12 +11,19 @@ library. A solve that fatrop does not report as successful (or that throws) rais
 :class:`~ams.ocp.problem.OcpSolveError` like a failed IPOPT solve: its last iterate
 is never returned.
 
-Measured on the paper's problem (600 RPM, N = 2100) against the IPOPT solver, side
-by side in one process: the same optimum (cost to 2e-8, design to 3e-7, relative),
+Measured on the paper's problem (600 RPM, N = 2100, the multistart's five starts)
+against the IPOPT solver, side by side in one process: the same optimum (cost to
+2e-8, design to 6e-7, relative; fatrop lands on the same digits from every start),
 but 32-41 fatrop iterations where IPOPT takes 19-26, and fatrop's search direction
-(the Riccati recursion over 2100 stages with 5 states and 3 controls) alone takes
-1.6-2.6 times IPOPT's whole solve: a solve takes 3-5 times as long. This solver is
-kept as an independent check of the IPOPT one, not as the default.
+(the Riccati recursion over the 2100 stages of 5 states and 3 controls) alone takes
+1.3-3.4 times IPOPT's whole solve, its function evaluations (with the interface's
+copies into the stage blocks) 2-5 times IPOPT's: a solve takes 2.5-6 times as long
+(median ratio 4), and CasADi's set-up of the stage structure costs some 15-20 s per
+horizon and process. The BLASFEO library under fatrop in the CasADi 3.8.2 wheel is
+its generic build (no AVX or FMA instructions in ``libblasfeo.so``, only the 4x4
+reference kernels), which is the likely reason a Riccati step costs more than MUMPS'
+factorisation of the whole banded KKT system here. So this solver is kept as an
+independent check of the IPOPT one, not as the default.
 """
 
 from __future__ import annotations
