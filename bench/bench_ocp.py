@@ -12,14 +12,19 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import re
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
+import casadi as ca
 import numpy as np
 
 from ams import ocp
-from ams.ocp import fatrop, guess
+from ams.ocp import bounds as ocp_bounds
+from ams.ocp import fatrop, guess, transcription
 from ams.ocp import solver as ocp_solver
 from ams.springs.kinds import NoSpring
 
@@ -80,6 +85,34 @@ def _fatrop_split(stats: dict) -> tuple[float, float]:
     return evals, times["compute_sd_time"]
 
 
+def _ipopt_split(cfg: ocp.OcpConfig, solver: ocp_solver.OcpSolver, w0: np.ndarray
+                 ) -> tuple[float, float, float]:
+    """IPOPT's own timing statistics of one solve from w0 (wall s): function
+    evaluations, linear algebra (its primal-dual system solves: MUMPS' factorisations
+    and back-solves) and the rest of the algorithm."""
+    assert solver.nlp is not None
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "ipopt.txt"
+        timed = ca.nlpsol("ams_ocp_timed", "ipopt", solver.nlp.nlp, dict(
+            ocp_solver.IPOPT_OPTIONS, grad_f=solver.nlp.grad_f, jac_g=solver.nlp.jac_g,
+            hess_lag=solver.nlp.hess_lag, **{"ipopt.output_file": str(out),
+                                             "ipopt.file_print_level": 3,
+                                             "ipopt.print_timing_statistics": "yes"}))
+        lbw, ubw = transcription.variable_bounds(cfg, solver.layout)
+        lbg, ubg = ocp_bounds.constraint_bounds(cfg)
+        timed(x0=np.clip(w0, lbw, ubw), lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg,
+              p=transcription.nlp_parameters(cfg))
+        text = out.read_text()
+
+    def wall(label: str) -> float:
+        found = re.search(rf"{label}\.*:.*wall:\s*([0-9.]+)\)", text)
+        return float(found.group(1)) if found else float("nan")
+
+    total, evals, linear = (wall(k) for k in ("OverallAlgorithm", "Function Evaluations",
+                                              "PDSystemSolverTotal"))
+    return evals, linear, total - evals - linear
+
+
 def side_by_side(cfg: ocp.OcpConfig, ipopt: ocp_solver.OcpSolver) -> float:
     """The multistart's starts solved by IPOPT and by fatrop in turn (:data:`REPEATS`
     times each, interleaved, so that both see the same load); print both solvers'
@@ -101,12 +134,13 @@ def side_by_side(cfg: ocp.OcpConfig, ipopt: ocp_solver.OcpSolver) -> float:
         (t_i, w_i, s_i), (t_f, w_f, s_f) = (min(runs[n], key=lambda r: r[0]) for n in best)
         best["ipopt"].append(t_i)
         best["fatrop"].append(t_f)
-        ev_i, rest_i = _split(s_i)
+        ev_i, la_i, other_i = _ipopt_split(cfg, ipopt, w0)
         ev_f, sd_f = _fatrop_split(s_f)
         other_f = s_f["wall"] - ev_f - sd_f
         d_rel = np.max(np.abs(w_f[:2] - w_i[:2]) / np.abs(w_i[:2]))
         print(f"  start p0 = ({d0[0]:.2f}, {d0[1]:.2f}): IPOPT {t_i:.3f} s, "
-              f"{s_i['iter_count']} it (evaluations {ev_i:.3f} s, IPOPT + MUMPS {rest_i:.3f} s)"
+              f"{s_i['iter_count']} it (one more solve: evaluations {ev_i:.3f} s, linear algebra "
+              f"{la_i:.3f} s, other {other_i:.3f} s)"
               f" | fatrop {t_f:.3f} s, {s_f['iter_count']} it (evaluations "
               f"{ev_f:.3f} s, search direction {sd_f:.3f} s, other {other_f:.3f} s) | cost "
               f"rel. diff {abs(s_f['cost'] / s_i['cost'] - 1):.1e}, design {d_rel:.1e}")
