@@ -67,7 +67,9 @@ def test_stage_form_is_the_transcriptions_problem(basis: str) -> None:
     np.testing.assert_array_equal(form.to_layout(layout, form.from_layout(layout, w)), w)
 
 
-def _same_optimum(config: OcpConfig, design0: np.ndarray) -> tuple[dict, dict]:
+def _same_optimum(config: OcpConfig, design0: np.ndarray) -> tuple[np.ndarray, dict]:
+    """Both solvers from one start: same cost and design (1e-6 relative), fatrop's
+    solution within the bounds; returns fatrop's (w, stats)."""
     w0 = guess.inverse_dynamics_guess(config, design0, SETUP)
     w_i, s_i = ocp_solver.solver_for(config).solve(config, w0)
     w_f, s_f = fatrop.fatrop_solver_for(config).solve(config, w0)
@@ -76,7 +78,7 @@ def _same_optimum(config: OcpConfig, design0: np.ndarray) -> tuple[dict, dict]:
     layout = transcription.Layout(config.n, 2)
     lbw, ubw = transcription.variable_bounds(config, layout)
     assert np.all(w_f >= lbw) and np.all(w_f <= ubw)
-    return s_i, s_f
+    return w_f, s_f
 
 
 @pytest.mark.parametrize("basis", ["time", "angle"])
@@ -89,16 +91,14 @@ def test_same_optimum_small(basis: str) -> None:
 def test_same_optimum_paper_size() -> None:
     """The paper's problem (600 RPM, N = 2100), one start of the multistart."""
     config = OcpConfig()
-    s_i, s_f = _same_optimum(config, guess.start_designs(config)[2])
+    _, s_f = _same_optimum(config, guess.start_designs(config)[2])
     assert s_f["return_status"] == "Solve_Succeeded" and s_f["iter_count"] > 0
 
 
-def test_fixed_design_and_no_spring() -> None:
-    """A design fixed by its bounds stays fixed along the stages."""
+def test_fixed_design_stays_fixed() -> None:
+    """A design fixed by its bounds (on p_0 only) stays fixed along the stages."""
     config = dataclasses.replace(SMALL, design=(5.0, 1.0))
-    s_i, s_f = _same_optimum(config, np.array([5.0, 1.0]))
-    w0 = guess.inverse_dynamics_guess(config, np.array([5.0, 1.0]), SETUP)
-    w_f, _ = fatrop.fatrop_solver_for(config).solve(config, w0)
+    w_f, _ = _same_optimum(config, np.array([5.0, 1.0]))
     np.testing.assert_array_equal(w_f[:2], [5.0, 1.0])
 
 
