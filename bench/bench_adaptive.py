@@ -18,6 +18,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 from ams import ocp
 from ams.adaptive import envelope
 from ams.results import adaptive_spring as ad
@@ -78,14 +80,18 @@ def main() -> None:
 
 
 def fatrop_robustness(amplitudes: tuple[float, ...] = (ad.ENVELOPE_AMPLITUDES[0],
-                                                      ad.ENVELOPE_AMPLITUDES[-1])) -> None:
+                                                      ad.ENVELOPE_AMPLITUDES[-1]),
+                      points: list | None = None) -> None:
     """The envelope's cold starts (every point, the multistart's starts, at the
     smallest and the largest unit amplitude) solved by IPOPT and by fatrop: how many
     reach the point's best (cost within 1e-6, relative, of the best of both), how
-    many fail, and the wall time of each solver (``python bench/bench_adaptive.py
-    fatrop``; not part of ``make bench``: some 20 min)."""
-    points = [ad.base_config(r, t) for t in ad.ENVELOPE_THETAS for r in ad.ENVELOPE_RPMS]
-    tally = {name: {"best": 0, "failed": 0, "wall": 0.0} for name in ("ipopt", "fatrop")}
+    many fail, at how many points a solver's multistart misses the best, and the wall
+    time of each solver (``python bench/bench_adaptive.py fatrop``; not part of ``make
+    bench``: some 20 min on a quiet machine)."""
+    if points is None:
+        points = [ad.base_config(r, t) for t in ad.ENVELOPE_THETAS for r in ad.ENVELOPE_RPMS]
+    tally = {name: {"best": 0, "failed": 0, "missed": 0, "wall": 0.0}
+             for name in ("ipopt", "fatrop")}
     starts = 0
     for a in amplitudes:
         kind = envelope.adaptive_spring(float(a))
@@ -99,13 +105,16 @@ def fatrop_robustness(amplitudes: tuple[float, ...] = (ad.ENVELOPE_AMPLITUDES[0]
             best = min(r.cost for rs in out.values() for r in rs if r is not None)
             for name, rs in out.items():
                 tally[name]["failed"] += sum(r is None for r in rs)
+                own = min((r.cost for r in rs if r is not None), default=np.inf)
+                tally[name]["missed"] += own > best * (1 + 1e-6)
                 tally[name]["best"] += sum(r is not None and r.cost <= best * (1 + 1e-6)
                                            for r in rs)
             starts += len(out["ipopt"])
     for name, t in tally.items():
         print(f"envelope's cold starts ({starts}: {len(points)} points x "
               f"{ad.base_config().starts} starts x A = {amplitudes} N m), {name}: "
-              f"{t['best']} reach the point's best, {t['failed']} fail, "
+              f"{t['best']} reach the point's best, {t['failed']} fail, the multistart "
+              f"misses the best at {t['missed']} of {len(points) * len(amplitudes)}, "
               f"{t['wall']:.1f} s ({load()})")
     print(f"fatrop / IPOPT wall time over these starts: "
           f"{tally['fatrop']['wall'] / tally['ipopt']['wall']:.2f}")
