@@ -175,9 +175,8 @@ def build_fatrop_solver(n: int, sample_time: float, drivetrain: DrivetrainConfig
             raise RuntimeError("the fatrop solver needs a C compiler (gcc or cc)")
     oracle = ca.external("nlp", str(lib))
     n_rows = stage.size1_out(1)
-    options = {"structure_detection": "manual", **stages.structure(),
-               "ng": [n_rows - stages.n_x] * n + [0], "print_time": False,
-               "calc_lam_p": False}
+    options = {"structure_detection": "manual", **stages.structure(n_rows - stages.n_x),
+               "print_time": False, "calc_lam_p": False}
     solver = FatropSolver(n=n, sample_time=sample_time, drivetrain=dconf, oracle=oracle,
                           options=options, layout=Layout(n, dconf.spring.n_design),
                           stages=stages, n_rows=n_rows, build_time=0.0, basis=basis)

@@ -124,11 +124,11 @@ class StageLayout:
         lo[self.previous_torque()[0]] = hi[self.previous_torque()[0]] = 0.0
         return lo, hi
 
-    def structure(self) -> dict:
-        """fatrop's manual stage structure (``N``, ``nx``, ``nu``, ``ng``) for stage
-        rows of ``n_g`` path constraints each (set by :func:`stage_form_function`)."""
+    def structure(self, n_g: int) -> dict:
+        """fatrop's manual stage structure with ``n_g`` path constraints per stage (the
+        rows of :func:`.stage_form_function` after its gaps; none at node N)."""
         return {"N": self.n, "nx": [self.n_x] * (self.n + 1),
-                "nu": [self.n_u] * self.n + [0]}
+                "nu": [self.n_u] * self.n + [0], "ng": [n_g] * self.n + [0]}
 
 
 def stage_form_function(dconf: DrivetrainConfig, setup: Setup, ts: float, basis: str
