@@ -22,8 +22,11 @@ copies into the stage blocks) 2-5 times IPOPT's: a solve takes 2.5-6 times as lo
 horizon and process. The BLASFEO library under fatrop in the CasADi 3.8.2 wheel is
 its generic build (no AVX or FMA instructions in ``libblasfeo.so``, only the 4x4
 reference kernels), which is the likely reason a Riccati step costs more than MUMPS'
-factorisation of the whole banded KKT system here. So this solver is kept as an
-independent check of the IPOPT one, not as the default.
+factorisation of the whole banded KKT system here. Over the envelope sizing's cold
+starts (24 points x 5 starts, unit amplitudes 2 and 16 N m) fatrop reaches the
+point's best from 229 of the 240 starts (IPOPT from 198) and fails once (IPOPT
+never), in 3.1 times IPOPT's wall time. So this solver is kept as an independent
+check of the IPOPT one, not as the default.
 """
 
 from __future__ import annotations
