@@ -1,6 +1,8 @@
 """Speed of the co-design OCP: one solve at 600 RPM (N = 2100) with the horizon's
 compiled NLP library (the solver built) and with the per-stage functions mapped by
-CasADi (what a first solve at a new N uses), and a 5-start multistart in 2 processes
+CasADi (what a first solve at a new N uses), the multistart's starts solved by fatrop
+beside IPOPT (:mod:`ams.ocp.fatrop`, ratio to IPOPT against its goal), and a 5-start
+multistart in 2 processes
 (the first call of a fresh process included). Prints times and their ratio to the
 goals (ratio <= 1 meets the goal) and the machine's load (1-minute average). Not a
 test: timings depend on the machine's load."""
@@ -10,19 +12,25 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import re
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
+import casadi as ca
 import numpy as np
 
 from ams import ocp
-from ams.ocp import guess
+from ams.ocp import bounds as ocp_bounds
+from ams.ocp import fatrop, guess, transcription
 from ams.ocp import solver as ocp_solver
 from ams.springs.kinds import NoSpring
 
 GOAL_SOLVE = 0.23  # s, one co-design solve (solver built)
 GOAL_MULTISTART = 1.5  # s, 5 starts in 2 processes, repeated call
+GOAL_FATROP = 0.4  # fatrop solve / IPOPT solve (same start, side by side in one process)
 
 
 def load() -> str:
@@ -70,6 +78,80 @@ def _starts(cfg: ocp.OcpConfig, solver: ocp_solver.OcpSolver, label: str) -> flo
     return med
 
 
+def _fatrop_split(stats: dict) -> tuple[float, float]:
+    """fatrop's function evaluations and search direction (its Riccati recursion), s."""
+    times = stats["fatrop"]
+    evals = sum(v for k, v in times.items() if k.startswith("eval_") and k.endswith("_time"))
+    return evals, times["compute_sd_time"]
+
+
+def _ipopt_split(cfg: ocp.OcpConfig, solver: ocp_solver.OcpSolver, w0: np.ndarray
+                 ) -> tuple[float, float, float]:
+    """IPOPT's own timing statistics of one solve from w0 (wall s): function
+    evaluations, linear algebra (its primal-dual system solves: MUMPS' factorisations
+    and back-solves) and the rest of the algorithm."""
+    assert solver.nlp is not None
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "ipopt.txt"
+        timed = ca.nlpsol("ams_ocp_timed", "ipopt", solver.nlp.nlp, dict(
+            ocp_solver.IPOPT_OPTIONS, grad_f=solver.nlp.grad_f, jac_g=solver.nlp.jac_g,
+            hess_lag=solver.nlp.hess_lag, **{"ipopt.output_file": str(out),
+                                             "ipopt.file_print_level": 3,
+                                             "ipopt.print_timing_statistics": "yes"}))
+        lbw, ubw = transcription.variable_bounds(cfg, solver.layout)
+        lbg, ubg = ocp_bounds.constraint_bounds(cfg)
+        timed(x0=np.clip(w0, lbw, ubw), lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg,
+              p=transcription.nlp_parameters(cfg))
+        text = out.read_text()
+
+    def wall(label: str) -> float:
+        found = re.search(rf"{label}\.*:.*wall:\s*([0-9.]+)\)", text)
+        return float(found.group(1)) if found else float("nan")
+
+    total, evals, linear = (wall(k) for k in ("OverallAlgorithm", "Function Evaluations",
+                                              "PDSystemSolverTotal"))
+    return evals, linear, total - evals - linear
+
+
+def side_by_side(cfg: ocp.OcpConfig, ipopt: ocp_solver.OcpSolver) -> float:
+    """The multistart's starts solved by IPOPT and by fatrop in turn (:data:`REPEATS`
+    times each, interleaved, so that both see the same load); print both solvers'
+    time split, iterations and optima; return the ratio of the medians of each
+    start's fastest solve (fatrop / IPOPT)."""
+    t0 = time.perf_counter()
+    fat = fatrop.fatrop_solver_for(cfg)
+    print(f"fatrop solver build: {time.perf_counter() - t0:.1f} s (library compiled once per "
+          f"horizon and cached; CasADi's fatrop set-up of the {cfg.n} stages is paid per "
+          f"process) ({load()})")
+    best: dict[str, list[float]] = {"ipopt": [], "fatrop": []}
+    for d0 in guess.start_designs(cfg):
+        w0 = guess.inverse_dynamics_guess(cfg, d0)
+        runs: dict[str, list[tuple[float, np.ndarray, dict]]] = {"ipopt": [], "fatrop": []}
+        for _ in range(REPEATS):
+            for name, solver in (("ipopt", ipopt), ("fatrop", fat)):
+                w, stats = solver.solve(cfg, w0)
+                runs[name].append((stats["wall"], w, stats))
+        (t_i, w_i, s_i), (t_f, w_f, s_f) = (min(runs[n], key=lambda r: r[0]) for n in best)
+        best["ipopt"].append(t_i)
+        best["fatrop"].append(t_f)
+        ev_i, la_i, other_i = _ipopt_split(cfg, ipopt, w0)
+        ev_f, sd_f = _fatrop_split(s_f)
+        other_f = s_f["wall"] - ev_f - sd_f
+        d_rel = np.max(np.abs(w_f[:2] - w_i[:2]) / np.abs(w_i[:2]))
+        print(f"  start p0 = ({d0[0]:.2f}, {d0[1]:.2f}): IPOPT {t_i:.3f} s, "
+              f"{s_i['iter_count']} it (one more solve: evaluations {ev_i:.3f} s, linear algebra "
+              f"{la_i:.3f} s, other {other_i:.3f} s)"
+              f" | fatrop {t_f:.3f} s, {s_f['iter_count']} it (evaluations "
+              f"{ev_f:.3f} s, search direction {sd_f:.3f} s, other {other_f:.3f} s) | cost "
+              f"rel. diff {abs(s_f['cost'] / s_i['cost'] - 1):.1e}, design {d_rel:.1e}")
+    ratio = float(np.median(best["fatrop"]) / np.median(best["ipopt"]))
+    print(f"co-design solve, fatrop vs IPOPT side by side (median over the starts of the "
+          f"fastest of {REPEATS}): {np.median(best['fatrop']):.3f} s vs "
+          f"{np.median(best['ipopt']):.3f} s, ratio {ratio:.2f} -> ratio to goal "
+          f"({GOAL_FATROP}) {ratio / GOAL_FATROP:.2f} ({load()})")
+    return ratio
+
+
 def main() -> None:
     cfg = ocp.OcpConfig()
     dconf = dataclasses.replace(cfg.drivetrain(), theta_init=0.0)
@@ -79,6 +161,7 @@ def main() -> None:
           f" {solver.layout.n_w} variables; compiled once per horizon and stage structure,"
           f" about 1.5 s, then loaded from .cache/ams_jit)")
     _starts(cfg, solver, "horizon's compiled library")
+    side_by_side(cfg, solver)
     none = dataclasses.replace(cfg, spring=NoSpring())
     w, stats = solver.solve(none, guess.inverse_dynamics_guess(none, np.zeros(2)))
     print(f"no-spring solve (same solver, design fixed by bounds): {stats['wall']:.3f} s,"
