@@ -7,7 +7,7 @@ MATHJAX_VERSION := 3.2.2
 BOOK_STATIC := .cache/book_static
 MATHJAX := $(BOOK_STATIC)/mathjax/tex-chtml.js
 
-.PHONY: all venv book check-stale check-book test lint reproduce reproduce-all bench scorecard clean lab \
+.PHONY: all venv book check-stale check-book test lint reproduce reproduce-all bench scorecard clean lab mutate \
 	notebooks
 
 all: test book
@@ -103,6 +103,14 @@ scorecard: $(STAMP)
 # Speed checks: scripts that print ratios against the goals of the issues.
 bench: $(STAMP)
 	@for f in bench/bench_*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
+
+# Mutation testing of one sub-package against its fast tests that need no committed result
+# (tools/mutate.py): `make mutate PKG=rig [MUTANTS=100 SEED=0]` prints the survivors.
+PKG ?= adaptive
+MUTANTS ?= 100
+SEED ?= 0
+mutate: $(STAMP)
+	PYTHONPATH=$(CURDIR) nice -n 10 $(PY) tools/mutate.py $(PKG) --n $(MUTANTS) --seed $(SEED)
 
 clean:
 	rm -rf book/_build .cache .pytest_cache .ruff_cache .hypothesis

@@ -1,0 +1,411 @@
+"""Mutation testing of one sub-package of ``ams``: ``python tools/mutate.py PKG`` (or
+``make mutate PKG=envelope``-style, see the Makefile).
+
+A small AST mutator rather than mutmut or cosmic-ray: neither is in the pinned
+environment, both run the whole test command once per mutant in a fresh interpreter
+(on this 2-core machine importing numpy, SciPy, CasADi and cvxpy alone costs seconds
+per mutant), and mutmut 3 rewrites every function into a trampoline, which CasADi's
+symbolic code and joblib's pickling of functions do not take well. Here the parent
+process imports the heavy third-party libraries once and forks one child per mutant;
+the child imports ``ams`` from a private copy of the tree in which one file carries
+the mutant, and runs pytest in-process on the sub-package's tests.
+
+Rules:
+
+* Mutants: one change of one AST node -- an arithmetic operator swapped (+ -, * /,
+  ** -> *, // -> /, % -> //), a comparison swapped (< <=, > >=, == !=, is, in), ``and``
+  <-> ``or``, a unary minus or ``not`` dropped, a number changed (an int n -> n + 1, a
+  float x -> 2 x, 0.0 -> 1.0; not the tolerances, 0 < abs(x) <= 1e-6), ``True`` <->
+  ``False``. Not mutated: docstrings and
+  strings, type annotations, ``raise`` statements (their messages), and ``__all__``.
+  A seeded random sample of ``--n`` mutants of the sub-package's modules is run.
+* Tests: ``-m "not results"`` on the sub-package's fast test files (:data:`TESTS`),
+  stopping at the first failure (``-x``), each mutant with a timeout of 3 x the
+  baseline run + 10 s (a timeout counts as killed: the mutant hangs or crawls).
+* A failure caused by a committed result (``StaleResult``, or the conftest's "reads
+  committed results" guard) does not count as a kill: such a mutant is reported as
+  "stale" (survived). Results tests are deselected anyway; the guard makes sure.
+* A mutant on a line the baseline run never executes is reported as "uncovered"
+  (survived) without running: no selected test can kill it.
+
+Prints each survivor (file:line, the change, the source line) and the score, killed /
+(killed + survived), and writes the full record to ``.cache/mutate/<pkg>.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import json
+import os
+import random
+import shutil
+import signal
+import sys
+import tempfile
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Test files run against each sub-package's mutants: the sub-package's tests that need
+#: no OCP multistart or FE solve of minutes (those are covered by ``make test``).
+TESTS: dict[str, list[str]] = {
+    "adaptive": ["tests/adaptive/test_pinned_envelope.py", "tests/adaptive/test_pinned_sweep.py",
+                 *(f"tests/adaptive/test_sweep.py::{t}" for t in (
+                     "test_grid_and_chains", "test_neighbours", "test_bad_arguments_raise",
+                     "test_cli_ranges"))],
+    "convex": ["tests/convex/test_pinned_objectives.py", "tests/convex/test_convex_fixed_motion.py"],
+    "design": ["tests/design/test_pinned_design.py", "tests/design/test_machine_file.py"],
+    "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_rig_setting.py"],
+    "fem/design": ["tests/fem/design/test_pinned_space.py",
+                   "tests/fem/design/test_fem_design_materials.py",
+                   "tests/fem/design/test_fem_design_femm.py"],
+    "drivetrain": ["tests/drivetrain/test_pinned_inertia.py", "tests/drivetrain/test_linkage.py"],
+}
+
+#: Third-party modules the parent imports once (the children inherit them by fork).
+PRELOAD = ("numpy", "scipy.optimize", "scipy.signal", "scipy.sparse.linalg", "casadi", "cvxpy",
+           "clarabel", "matplotlib", "matplotlib.pyplot", "joblib", "tqdm", "skfem", "magpylib",
+           "hypothesis", "pytest")
+
+#: Floats at most this small are tolerances (1e-12 slack on a bound): not mutated, as
+#: doubling one is nearly always an equivalent mutant.
+TOLERANCE = 1e-6
+
+SWAP_BIN = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult,
+            ast.Pow: ast.Mult, ast.FloorDiv: ast.Div, ast.Mod: ast.FloorDiv}
+SWAP_CMP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt,
+            ast.Eq: ast.NotEq, ast.NotEq: ast.Eq, ast.Is: ast.IsNot, ast.IsNot: ast.Is,
+            ast.In: ast.NotIn, ast.NotIn: ast.In}
+SWAP_BOOL = {ast.And: ast.Or, ast.Or: ast.And}
+SYMBOL = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**",
+          ast.FloorDiv: "//", ast.Mod: "%", ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">",
+          ast.GtE: ">=", ast.Eq: "==", ast.NotEq: "!=", ast.Is: "is", ast.IsNot: "is not",
+          ast.In: "in", ast.NotIn: "not in", ast.And: "and", ast.Or: "or"}
+
+
+@dataclass
+class Mutant:
+    file: str  # relative to the repository
+    index: int  # position of the node in ast.walk order
+    line: int
+    stmt_lines: tuple[int, int]  # the enclosing statement's header lines
+    what: str
+    status: str = ""
+    seconds: float = 0.0
+
+
+def _skipped_nodes(tree: ast.AST) -> set[int]:
+    """ids of nodes not to mutate: annotations, raise statements, docstrings, __all__."""
+    skip: set[int] = set()
+
+    def drop(node: ast.AST | None) -> None:
+        if node is not None:
+            skip.update(id(n) for n in ast.walk(node))
+
+    for node in ast.walk(tree):
+        if isinstance(node, ast.arg | ast.AnnAssign):
+            drop(node.annotation)
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+            drop(node.returns)
+        if isinstance(node, ast.Raise | ast.JoinedStr):
+            drop(node)
+        if isinstance(node, ast.Assign) and any(
+                isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets):
+            drop(node)
+    return skip
+
+
+def _header(stmt: ast.stmt) -> tuple[int, int]:
+    """Lines of a statement without the bodies of a compound statement."""
+    end = stmt.end_lineno or stmt.lineno
+    for field in ("body", "orelse", "finalbody", "handlers"):
+        block = getattr(stmt, field, None)
+        if block:
+            end = min(end, block[0].lineno - 1)
+    return stmt.lineno, max(end, stmt.lineno)
+
+
+def _describe(node: ast.AST) -> str | None:
+    """The mutation of ``node`` (None if it has none)."""
+    if isinstance(node, ast.BinOp) and type(node.op) in SWAP_BIN:
+        return f"{SYMBOL[type(node.op)]} -> {SYMBOL[SWAP_BIN[type(node.op)]]}"
+    if isinstance(node, ast.AugAssign) and type(node.op) in SWAP_BIN:
+        return f"{SYMBOL[type(node.op)]}= -> {SYMBOL[SWAP_BIN[type(node.op)]]}="
+    if isinstance(node, ast.Compare) and type(node.ops[0]) in SWAP_CMP:
+        return f"{SYMBOL[type(node.ops[0])]} -> {SYMBOL[SWAP_CMP[type(node.ops[0])]]}"
+    if isinstance(node, ast.BoolOp):
+        return f"{SYMBOL[type(node.op)]} -> {SYMBOL[SWAP_BOOL[type(node.op)]]}"
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub | ast.Not):
+        return "drop unary -" if isinstance(node.op, ast.USub) else "drop not"
+    if isinstance(node, ast.Constant):
+        v = node.value
+        if isinstance(v, bool):
+            return f"{v} -> {not v}"
+        if isinstance(v, int):
+            return f"{v} -> {v + 1}"
+        if isinstance(v, float) and not 0 < abs(v) <= TOLERANCE:
+            return f"{v!r} -> {2 * v if v else 1.0!r}"
+    return None
+
+
+def _apply(node: ast.AST) -> ast.AST:
+    """``node`` mutated (a new node where a node replaces it)."""
+    if isinstance(node, ast.BinOp | ast.AugAssign):
+        node.op = SWAP_BIN[type(node.op)]()
+    elif isinstance(node, ast.Compare):
+        node.ops[0] = SWAP_CMP[type(node.ops[0])]()
+    elif isinstance(node, ast.BoolOp):
+        node.op = SWAP_BOOL[type(node.op)]()
+    elif isinstance(node, ast.UnaryOp):
+        return node.operand
+    elif isinstance(node, ast.Constant):
+        v = node.value
+        node.value = (not v) if isinstance(v, bool) else v + 1 if isinstance(v, int) else (
+            2 * v if v else 1.0)
+    return node
+
+
+def _stmt_of(tree: ast.AST) -> dict[int, ast.stmt]:
+    """Innermost enclosing statement of every node (by id)."""
+    out: dict[int, ast.stmt] = {}
+
+    def visit(node: ast.AST, stmt: ast.stmt | None) -> None:
+        if isinstance(node, ast.stmt):
+            stmt = node
+        if stmt is not None:
+            out[id(node)] = stmt
+        for child in ast.iter_child_nodes(node):
+            visit(child, stmt)
+
+    visit(tree, None)
+    return out
+
+
+def modules(pkg: str) -> list[Path]:
+    """The sub-package's modules (not those of its own sub-packages)."""
+    base = ROOT / "ams" / pkg
+    return sorted(p for p in base.glob("*.py") if p.name != "__init__.py")
+
+
+def mutants(pkg: str) -> list[Mutant]:
+    out = []
+    for path in modules(pkg):
+        tree = ast.parse(path.read_text())
+        docstrings = {id(n.body[0].value) for n in ast.walk(tree)
+                      if isinstance(n, ast.Module | ast.ClassDef | ast.FunctionDef
+                                    | ast.AsyncFunctionDef)
+                      and n.body and isinstance(n.body[0], ast.Expr)
+                      and isinstance(n.body[0].value, ast.Constant)}
+        skip = _skipped_nodes(tree) | docstrings
+        stmts = _stmt_of(tree)
+        for i, node in enumerate(ast.walk(tree)):
+            what = None if id(node) in skip else _describe(node)
+            if what is None:
+                continue
+            stmt = stmts[id(node)]
+            out.append(Mutant(str(path.relative_to(ROOT)), i, node.lineno, _header(stmt), what))
+    return out
+
+
+def mutated_source(m: Mutant) -> str:
+    tree = ast.parse((ROOT / m.file).read_text())
+    nodes = list(ast.walk(tree))
+    target = nodes[m.index]
+    new = _apply(target)
+    if new is not target:  # replace the node in its parent
+        for parent in nodes:
+            for field, value in ast.iter_fields(parent):
+                if value is target:
+                    setattr(parent, field, new)
+                elif isinstance(value, list):
+                    for k, item in enumerate(value):
+                        if item is target:
+                            value[k] = new
+    return ast.unparse(ast.fix_missing_locations(tree))
+
+
+# ----------------------------------------------------------------------------- running
+STALE = ("StaleResult", "reads committed results")
+
+
+class _Recorder:
+    """pytest plugin (in the child): did a failure come from a committed result?"""
+
+    def __init__(self) -> None:
+        self.stale = False
+        self.failed = 0
+
+    def pytest_runtest_logreport(self, report) -> None:
+        if report.failed:
+            self.failed += 1
+            if any(s in str(report.longrepr) for s in STALE):
+                self.stale = True
+
+    def pytest_collectreport(self, report) -> None:
+        if report.failed and any(s in str(report.longrepr) for s in STALE):
+            self.stale = True
+
+
+def _trace_lines(files: set[str], hits: set[tuple[str, int]]):
+    def local(frame, event, arg):
+        if event == "line":
+            hits.add((frame.f_code.co_filename, frame.f_lineno))
+        return local
+
+    def tracer(frame, event, arg):
+        if frame.f_code.co_filename in files:
+            hits.add((frame.f_code.co_filename, frame.f_lineno))
+            return local
+        return None
+    return tracer
+
+
+def _child(tree: Path, tests: list[str], log: Path, trace: Path | None, files: list[str]) -> None:
+    """In the forked child: run pytest on the copy of the tree; exit 0 survived,
+    1 killed, 77 stale (a committed result failed), other: error."""
+    fd = os.open(log, os.O_WRONLY | os.O_CREAT | os.O_TRUNC)
+    os.dup2(fd, 1)
+    os.dup2(fd, 2)
+    os.chdir(tree)
+    sys.path.insert(0, str(tree))
+    sys.path.insert(0, str(tree / "tests"))
+    for name in [n for n in sys.modules if n == "ams" or n.startswith(("ams.", "tests."))]:
+        del sys.modules[name]
+    import pytest
+
+    rec = _Recorder()
+    args = [*tests, "-m", "not results", "-x", "-q", "-p", "no:cacheprovider", "-p", "no:xdist",
+            "-W", "ignore"]
+    if trace is not None:
+        hits: set[tuple[str, int]] = set()
+        sys.settrace(_trace_lines({str(tree / f) for f in files}, hits))
+        import threading
+        threading.settrace(_trace_lines({str(tree / f) for f in files}, hits))
+    else:
+        sys.dont_write_bytecode = True
+    code = pytest.main(args, plugins=[rec])
+    if trace is not None:
+        sys.settrace(None)
+        trace.write_text(json.dumps(sorted([str(Path(f).relative_to(tree)), n]
+                                           for f, n in hits)))
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(77 if rec.stale else 0 if code == 0 else 1 if code in (1, 2) else 3)
+
+
+def _run(tree: Path, tests: list[str], log: Path, timeout: float, trace: Path | None = None,
+         files: list[str] = ()) -> tuple[str, float]:
+    t0 = time.perf_counter()
+    pid = os.fork()
+    if pid == 0:
+        try:
+            os.setpgid(0, 0)
+            _child(tree, tests, log, trace, list(files))
+        finally:
+            os._exit(3)
+    while True:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        if time.perf_counter() - t0 > timeout:
+            os.killpg(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            return "timeout", time.perf_counter() - t0
+        time.sleep(0.05)
+    code = os.waitstatus_to_exitcode(status)
+    wall = time.perf_counter() - t0
+    return {0: "survived", 1: "killed", 77: "stale"}.get(code, f"error({code})"), wall
+
+
+def _copy_tree(dest: Path) -> None:
+    for name in ("ams", "tests"):
+        shutil.copytree(ROOT / name, dest / name,
+                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    for name in ("pyproject.toml",):
+        shutil.copy(ROOT / name, dest / name)
+    for name in ("data", "examples", ".cache", "book"):
+        if (ROOT / name).exists():
+            os.symlink((ROOT / name).resolve(), dest / name)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("pkg", help=f"sub-package of ams, one of {sorted(TESTS)}")
+    ap.add_argument("--n", type=int, default=100, help="mutants sampled (default 100)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--tests", nargs="*", help="test files (default: TESTS[pkg])")
+    args = ap.parse_args(argv)
+    tests = args.tests or TESTS.get(args.pkg)
+    if not tests:
+        ap.error(f"no test files for {args.pkg!r}: give --tests")
+    if not modules(args.pkg):
+        ap.error(f"ams/{args.pkg} has no modules")
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    os.environ["MPLBACKEND"] = "Agg"
+    for name in PRELOAD:
+        try:
+            __import__(name)
+        except ImportError:
+            pass
+    everything = mutants(args.pkg)
+    rng = random.Random(args.seed)
+    sample = sorted(rng.sample(everything, min(args.n, len(everything))),
+                    key=lambda m: (m.file, m.line))
+    out_dir = ROOT / ".cache" / "mutate"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files = sorted({m.file for m in everything})
+    with tempfile.TemporaryDirectory(prefix="ams-mutate-") as tmp:
+        tree = Path(tmp) / "tree"
+        tree.mkdir()
+        _copy_tree(tree)
+        log = Path(tmp) / "log.txt"
+        trace = Path(tmp) / "lines.json"
+        status, base = _run(tree, tests, log, 1800.0, trace, files)
+        if status != "survived":
+            print(log.read_text()[-3000:])
+            print(f"baseline run of {tests} did not pass ({status}); no mutants run")
+            return 2
+        hits = {(f, n) for f, n in json.loads(trace.read_text())}
+        timeout = 3 * base + 10
+        print(f"ams/{args.pkg}: {len(everything)} mutants, {len(sample)} sampled (seed "
+              f"{args.seed}); tests {' '.join(tests)}; baseline {base:.1f} s", flush=True)
+        for k, m in enumerate(sample, 1):
+            lo, hi = m.stmt_lines
+            if not any((m.file, n) in hits for n in range(lo, hi + 1)):
+                m.status = "uncovered"
+            else:
+                target = tree / m.file
+                original = target.read_text()
+                for pyc in (target.parent / "__pycache__").glob(target.stem + ".*.pyc"):
+                    pyc.unlink()
+                target.write_text(mutated_source(m))
+                try:
+                    m.status, m.seconds = _run(tree, tests, log, timeout)
+                finally:
+                    target.write_text(original)
+                if m.status.startswith("error"):
+                    shutil.copy(log, out_dir / f"{args.pkg.replace('/', '_')}_error_{k}.txt")
+            print(f"[{k:3d}/{len(sample)}] {m.status:9s} {m.seconds:5.1f} s  {m.file}:{m.line} {m.what}",
+                  flush=True)
+    killed = sum(m.status in ("killed", "timeout") for m in sample)
+    survivors = [m for m in sample if m.status in ("survived", "stale", "uncovered")]
+    errors = [m for m in sample if m.status.startswith("error")]
+    src = {f: (ROOT / f).read_text().splitlines() for f in files}
+    print(f"\nSurvivors ({len(survivors)}):")
+    for m in survivors:
+        print(f"  {m.status:9s} {m.file}:{m.line}: {m.what}:  {src[m.file][m.line - 1].strip()}")
+    score = killed / max(1, killed + len(survivors))
+    print(f"\nams/{args.pkg}: {killed} killed, {len(survivors)} survived, {len(errors)} errors "
+          f"of {len(sample)}: score {100 * score:.1f} % (equivalent mutants not yet removed)")
+    record = {"pkg": args.pkg, "seed": args.seed, "tests": tests, "total": len(everything),
+              "score": score, "mutants": [asdict(m) for m in sample]}
+    (out_dir / f"{args.pkg.replace('/', '_')}.json").write_text(json.dumps(record, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
