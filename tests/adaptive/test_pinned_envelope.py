@@ -75,6 +75,24 @@ def test_sizing_figures_by_hand(tmp_path, monkeypatch) -> None:
     np.testing.assert_allclose(s.rotor_inertia,
                                [envelope.adaptive_spring(a).rotor_inertia for a in amps])
     assert s.solves == 2 + 2 * 3
+    # a second run takes every ladder from the cache (and solves none)
+    calls = []
+    monkeypatch.setattr(envelope, "climb", lambda *a: calls.append(a) or fake_climb(*a))
+    again = envelope.size_amplitude(points, amps, weights=[1.0, 3.0], root=tmp_path,
+                                    progress=False)
+    assert calls == [] and again.solves == 2
+    np.testing.assert_array_equal(again.rms, s.rms)
+    # two amplitudes are enough; weights must not be negative
+    two = envelope.size_amplitude(points, amps[:2], root=tmp_path / "two", progress=False)
+    np.testing.assert_allclose(two.weights, [0.5, 0.5])
+    with pytest.raises(ValueError, match="weights"):
+        envelope.size_amplitude(points, amps, weights=[-1.0, 2.0], root=tmp_path, progress=False)
+
+
+@pytest.mark.parametrize("within", [0.0, 1.0, -0.1])
+def test_knee_within_is_a_fraction(within: float) -> None:
+    with pytest.raises(ValueError, match="within"):
+        envelope.knee(_sizing([2.0, 4.0], [5.0, 4.0]), within)
 
 
 @dataclasses.dataclass
@@ -117,6 +135,11 @@ def test_climb_carries_the_best_solution_with_its_resultant(monkeypatch) -> None
     point = OcpConfig(rpm=600.0, revolutions=2.0, starts=3,
                       spring=envelope.adaptive_spring(4.0))
     lad = envelope.climb(point, [4.0, 8.0])
+    # at 8 N m: each start's path carried on with its own unit angles, then the best
+    assert len(warm_designs) == len(starts) + 1
+    for got, start in zip(warm_designs, starts, strict=False):
+        np.testing.assert_array_equal(got, start)
+    assert lad.restarts.tolist() == [0, 0]
     small = [_fake_result(dataclasses.replace(point, spring=envelope.adaptive_spring(4.0)), d)
              for d in starts]
     best = min(small, key=lambda r: r.cost)
