@@ -326,9 +326,9 @@ def _copy_tree(dest: Path) -> None:
                         ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
     for name in ("pyproject.toml",):
         shutil.copy(ROOT / name, dest / name)
-    for name in ("data", "examples", ".cache", "book"):
-        if (ROOT / name).exists():
-            os.symlink((ROOT / name).resolve(), dest / name)
+    for entry in ROOT.iterdir():  # the rest (data, examples, README.md, ...) read-only
+        if entry.name not in ("ams", "tests", "pyproject.toml", ".git") and entry.exists():
+            os.symlink(entry.resolve(), dest / entry.name)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -337,6 +337,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--n", type=int, default=100, help="mutants sampled (default 100)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--tests", nargs="*", help="test files (default: TESTS[pkg])")
+    ap.add_argument("--record", help="where to write the record (default "
+                    ".cache/mutate/<pkg>.json)")
+    ap.add_argument("--rerun", help="a record of an earlier run: run its survivors again "
+                    "(after new tests), keep its kills")
     args = ap.parse_args(argv)
     tests = args.tests or TESTS.get(args.pkg)
     if not tests:
@@ -355,6 +359,12 @@ def main(argv: list[str] | None = None) -> int:
     rng = random.Random(args.seed)
     sample = sorted(rng.sample(everything, min(args.n, len(everything))),
                     key=lambda m: (m.file, m.line))
+    if args.rerun:  # the same mutants (the source must not have changed since)
+        old = json.loads(Path(args.rerun).read_text())
+        sample = [Mutant(**{**m, "stmt_lines": tuple(m["stmt_lines"])}) for m in old["mutants"]]
+        for m in sample:
+            if m.status not in ("survived", "stale", "uncovered"):
+                m.status = "kept:" + m.status
     out_dir = ROOT / ".cache" / "mutate"
     out_dir.mkdir(parents=True, exist_ok=True)
     files = sorted({m.file for m in everything})
@@ -375,7 +385,9 @@ def main(argv: list[str] | None = None) -> int:
               f"{args.seed}); tests {' '.join(tests)}; baseline {base:.1f} s", flush=True)
         for k, m in enumerate(sample, 1):
             lo, hi = m.stmt_lines
-            if not any((m.file, n) in hits for n in range(lo, hi + 1)):
+            if m.status.startswith("kept:"):
+                m.status = m.status[5:]
+            elif not any((m.file, n) in hits for n in range(lo, hi + 1)):
                 m.status = "uncovered"
             else:
                 target = tree / m.file
@@ -403,7 +415,8 @@ def main(argv: list[str] | None = None) -> int:
           f"of {len(sample)}: score {100 * score:.1f} % (equivalent mutants not yet removed)")
     record = {"pkg": args.pkg, "seed": args.seed, "tests": tests, "total": len(everything),
               "score": score, "mutants": [asdict(m) for m in sample]}
-    (out_dir / f"{args.pkg.replace('/', '_')}.json").write_text(json.dumps(record, indent=1))
+    dest = Path(args.record) if args.record else out_dir / f"{args.pkg.replace('/', '_')}.json"
+    dest.write_text(json.dumps(record, indent=1))
     return 0
 
 
