@@ -58,7 +58,15 @@ TESTS: dict[str, list[str]] = {
                      "test_cli_ranges"))],
     "convex": ["tests/convex/test_pinned_objectives.py", "tests/convex/test_convex_fixed_motion.py"],
     "design": ["tests/design/test_pinned_design.py", "tests/design/test_machine_file.py"],
-    "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_rig_setting.py"],
+    "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_rig_setting.py",
+            *(f"tests/rig/test_rig.py::{t}" for t in (
+                "test_pi_tracks_constant_speed_and_rejects_a_torque_step",
+                "test_encoder_quantisation_and_speed_estimate", "test_saturation_and_anti_windup",
+                "test_energy_balance_and_eq9_measurement", "test_drive_cycle_matches_the_ocp_horizon",
+                "test_bad_input_raises")),
+            *(f"tests/rig/test_rig_experiment.py::{t}" for t in (
+                "test_table5_cases", "test_preset_energy_and_breakeven",
+                "test_preset_manoeuvre_reaches_the_target"))],
     "fem/design": ["tests/fem/design/test_pinned_space.py",
                    "tests/fem/design/test_fem_design_materials.py",
                    "tests/fem/design/test_fem_design_femm.py"],
