@@ -56,13 +56,15 @@ TESTS: dict[str, list[str]] = {
                  *(f"tests/adaptive/test_sweep.py::{t}" for t in (
                      "test_grid_and_chains", "test_neighbours", "test_bad_arguments_raise",
                      "test_cli_ranges"))],
-    "convex": ["tests/convex/test_pinned_objectives.py", "tests/convex/test_convex_fixed_motion.py"],
+    "convex": ["tests/convex/test_pinned_objectives.py",
+               "tests/convex/test_convex_fixed_motion.py"],
     "design": ["tests/design/test_pinned_design.py", "tests/design/test_machine_file.py"],
     "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_rig_setting.py",
             *(f"tests/rig/test_rig.py::{t}" for t in (
                 "test_pi_tracks_constant_speed_and_rejects_a_torque_step",
                 "test_encoder_quantisation_and_speed_estimate", "test_saturation_and_anti_windup",
-                "test_energy_balance_and_eq9_measurement", "test_drive_cycle_matches_the_ocp_horizon",
+                "test_energy_balance_and_eq9_measurement",
+                "test_drive_cycle_matches_the_ocp_horizon",
                 "test_bad_input_raises")),
             *(f"tests/rig/test_rig_experiment.py::{t}" for t in (
                 "test_table5_cases", "test_preset_energy_and_breakeven",
@@ -409,8 +411,8 @@ def main(argv: list[str] | None = None) -> int:
                     target.write_text(original)
                 if m.status.startswith("error"):
                     shutil.copy(log, out_dir / f"{args.pkg.replace('/', '_')}_error_{k}.txt")
-            print(f"[{k:3d}/{len(sample)}] {m.status:9s} {m.seconds:5.1f} s  {m.file}:{m.line} {m.what}",
-                  flush=True)
+            print(f"[{k:3d}/{len(sample)}] {m.status:9s} {m.seconds:5.1f} s  {m.file}:{m.line} "
+                  f"{m.what}", flush=True)
     killed = sum(m.status in ("killed", "timeout") for m in sample)
     survivors = [m for m in sample if m.status in ("survived", "stale", "uncovered")]
     errors = [m for m in sample if m.status.startswith("error")]
