@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ams.adaptive import sweep
-from ams.adaptive.points import GuardCheck, SolvedPoint
+from ams.adaptive.points import FailedPoint, GuardCheck, SolvedPoint
 from ams.ocp import OcpConfig
 from ams.ocp.problem import as_dict
 from ams.springs.kinds import NoSpring
@@ -50,8 +50,34 @@ def test_guard_gain_is_against_the_point_before_the_round(tmp_path, monkeypatch)
     np.testing.assert_allclose(t.cost, [7.5, 5.0, 9.0])
     np.testing.assert_allclose(t.guard_gain, [(10.0 - 7.5) / 10.0, (8.0 - 5.0) / 8.0, 0.0])
     assert t.guard_source.tolist() == [1, 2, -1]
-    assert out.guard_solves == 4
+    assert out.guard_solves == 4 and out.solved == 3
+    # more rounds: the second re-checks only the neighbours of the points that changed
+    # (0 and 1: three pairs), improves nothing, and there is no third
+    more = sweep.run(configs, jobs=1, guard=True, guard_rounds=3, root=tmp_path / "more",
+                     progress=False)
+    assert more.guard_solves == 4 + 3
+    np.testing.assert_allclose(more.table.cost, [7.5, 5.0, 9.0])
     # without the guard, the first solutions stand
     plain = sweep.run(configs, jobs=1, root=tmp_path, progress=False)
     np.testing.assert_allclose(plain.table.cost, [10.0, 8.0, 9.0])
     assert np.all(plain.table.guard_gain == 0) and np.all(plain.table.guard_source == -1)
+    assert plain.solved == 0  # from the cache
+
+
+def test_a_failed_point_is_cached_as_failed(tmp_path, monkeypatch) -> None:
+    configs = sweep.grid(OcpConfig(rpm=600.0, revolutions=2.0, starts=1), theta_init=THETAS,
+                         springs=[NoSpring()])
+
+    def fake_chain(seed, items, setup, compile):
+        return [(i, _point(c, 1.0) if c.theta_init != 3.3 else FailedPoint(
+            as_dict(c), "OcpSolveError", "Maximum_Iterations_Exceeded", "no", 0.0, 0.0))
+            for i, c, _ in items]
+
+    monkeypatch.setattr(sweep, "run_chain", fake_chain)
+    first = sweep.run(configs, jobs=1, root=tmp_path, progress=False)
+    again = sweep.run(configs, jobs=1, root=tmp_path, progress=False)
+    assert first.solved == 3 and again.solved == 0
+    for out in (first, again):
+        assert out.table.success.tolist() == [True, False, True]
+        assert out.table.status[1] == "Maximum_Iterations_Exceeded"
+        assert out.results[1] is None and np.isnan(out.table.cost[1])
