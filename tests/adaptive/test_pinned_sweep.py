@@ -28,12 +28,14 @@ def _point(config: OcpConfig, cost: float) -> SolvedPoint:
 
 
 def test_guard_gain_is_against_the_point_before_the_round(tmp_path, monkeypatch) -> None:
-    configs = sweep.grid(OcpConfig(rpm=600.0, revolutions=2.0, starts=1), theta_init=THETAS,
-                         springs=[NoSpring()])
-    first = {3.0: 10.0, 3.3: 8.0, 3.6: 9.0}
+    configs = sweep.grid(OcpConfig(rpm=600.0, revolutions=2.0, starts=1),
+                         theta_init=(*THETAS, 3.9), springs=[NoSpring()])
+    first = {3.0: 10.0, 3.3: 8.0, 3.6: 9.0, 3.9: 9.5}
     # cost of point i re-solved from neighbour j (by theta_init): point 1 improves from
-    # both neighbours (6, then 5), point 0 from point 1 (7.5); the rest does not improve
-    again = {(3.0, 3.3): 7.5, (3.3, 3.0): 6.0, (3.3, 3.6): 5.0, (3.6, 3.3): 9.0}
+    # both neighbours (6, then 5), point 0 from point 1 (7.5), point 2 from point 1 (7)
+    # and less from point 3 (8, which must not replace the 7); point 3 does not improve
+    again = {(3.0, 3.3): 7.5, (3.3, 3.0): 6.0, (3.3, 3.6): 5.0, (3.6, 3.3): 7.0,
+             (3.6, 3.9): 8.0}
 
     def fake_chain(seed, items, setup, compile):
         return [(i, _point(c, first[c.theta_init])) for i, c, _ in items]
@@ -47,19 +49,20 @@ def test_guard_gain_is_against_the_point_before_the_round(tmp_path, monkeypatch)
     monkeypatch.setattr(sweep, "guard_solve", fake_guard)
     out = sweep.run(configs, jobs=1, guard=True, guard_rounds=1, root=tmp_path, progress=False)
     t = out.table
-    np.testing.assert_allclose(t.cost, [7.5, 5.0, 9.0])
-    np.testing.assert_allclose(t.guard_gain, [(10.0 - 7.5) / 10.0, (8.0 - 5.0) / 8.0, 0.0])
-    assert t.guard_source.tolist() == [1, 2, -1]
-    assert out.guard_solves == 4 and out.solved == 3
+    np.testing.assert_allclose(t.cost, [7.5, 5.0, 7.0, 9.5])
+    np.testing.assert_allclose(t.guard_gain, [(10.0 - 7.5) / 10.0, (8.0 - 5.0) / 8.0,
+                                              (9.0 - 7.0) / 9.0, 0.0])
+    assert t.guard_source.tolist() == [1, 2, 1, -1]
+    assert out.guard_solves == 6 and out.solved == 4
     # more rounds: the second re-checks only the neighbours of the points that changed
-    # (0 and 1: three pairs), improves nothing, and there is no third
+    # (0, 1 and 2: five pairs), improves nothing, and there is no third
     more = sweep.run(configs, jobs=1, guard=True, guard_rounds=3, root=tmp_path / "more",
                      progress=False)
-    assert more.guard_solves == 4 + 3
-    np.testing.assert_allclose(more.table.cost, [7.5, 5.0, 9.0])
+    assert more.guard_solves == 6 + 5
+    np.testing.assert_allclose(more.table.cost, [7.5, 5.0, 7.0, 9.5])
     # without the guard, the first solutions stand
     plain = sweep.run(configs, jobs=1, root=tmp_path, progress=False)
-    np.testing.assert_allclose(plain.table.cost, [10.0, 8.0, 9.0])
+    np.testing.assert_allclose(plain.table.cost, [10.0, 8.0, 9.0, 9.5])
     assert np.all(plain.table.guard_gain == 0) and np.all(plain.table.guard_source == -1)
     assert plain.solved == 0  # from the cache
 
