@@ -53,9 +53,10 @@ ROOT = Path(__file__).resolve().parents[1]
 #: no OCP multistart or FE solve of minutes (those are covered by ``make test``).
 TESTS: dict[str, list[str]] = {
     "adaptive": ["tests/adaptive/test_pinned_envelope.py", "tests/adaptive/test_pinned_sweep.py",
+                 "tests/adaptive/test_pinned_points.py",
                  *(f"tests/adaptive/test_sweep.py::{t}" for t in (
                      "test_grid_and_chains", "test_neighbours", "test_bad_arguments_raise",
-                     "test_cli_ranges"))],
+                     "test_cli_bad_flags_name_the_flag", "test_cli_ranges"))],
     "convex": ["tests/convex/test_pinned_objectives.py",
                "tests/convex/test_convex_fixed_motion.py"],
     "design": ["tests/design/test_pinned_design.py", "tests/design/test_machine_file.py"],

@@ -5,8 +5,14 @@ improved it last."""
 
 from __future__ import annotations
 
-import numpy as np
+import csv
+import dataclasses
+import json
 
+import numpy as np
+import pytest
+
+from ams.__main__ import main
 from ams.adaptive import sweep
 from ams.adaptive.points import FailedPoint, GuardCheck, SolvedPoint
 from ams.ocp import OcpConfig
@@ -84,3 +90,46 @@ def test_a_failed_point_is_cached_as_failed(tmp_path, monkeypatch) -> None:
         assert out.table.success.tolist() == [True, False, True]
         assert out.table.status[1] == "Maximum_Iterations_Exceeded"
         assert out.results[1] is None and np.isnan(out.table.cost[1])
+    # the writers: NaN as an empty CSV cell and as JSON null, design columns by index
+    t = first.table
+    rows = list(csv.DictReader(t.to_csv(tmp_path / "t.csv").open()))
+    assert [r["cost"] for r in rows] == ["1.0", "", "1.0"]
+    assert [r["design_1"] for r in rows] == ["0.0", "", "0.0"] and "design" not in rows[0]
+    data = json.loads(t.to_json(tmp_path / "t.json").read_text())
+    assert data[1]["cost"] is None and data[1]["design"] == [] and data[0]["design"] == [0, 0]
+    assert data[0]["rms"] == 1.0 and data[2]["theta_init"] == 3.6
+    # solution_equal: the same solutions, whatever the run's timing; not another cost
+    assert t.solution_equal(again.table)
+    other = dataclasses.replace(t, cost=t.cost * (1 + 1e-12))
+    assert not t.solution_equal(other) and t.solution_equal(other, rtol=1e-9)
+    assert not t.solution_equal(t.subset(t.success))
+
+
+def test_cli_builds_the_grid_it_is_asked_for(tmp_path, monkeypatch, capsys) -> None:
+    seen = []
+
+    def fake_chain(seed, items, setup, compile):
+        seen.extend(c for _, c, _ in items)
+        return [(i, _point(c, 2.0)) for i, c, _ in items]
+
+    monkeypatch.setattr(sweep, "run_chain", fake_chain)
+    out = tmp_path / "out"
+    argv = ["sweep", "--rpm", "300,600", "--theta-init", "3.0:3.4:2", "--spring", "none,adaptive",
+            "--unit-amplitude", "4", "--revolutions", "2", "--starts", "3", "--torque-limit",
+            "15", "--out", str(out), "--cache", str(tmp_path / "c"), "--quiet"]
+    assert main(argv) == 0
+    assert len(seen) == 8
+    assert sorted({(c.rpm, c.theta_init) for c in seen}) == [
+        (300.0, 3.0), (300.0, 3.2), (600.0, 3.0), (600.0, 3.2)]
+    assert all(c.revolutions == 2.0 and c.starts == 3 and c.torque_limit == 15.0 for c in seen)
+    assert sorted(c.spring.name for c in seen) == ["adaptive"] * 4 + ["none"] * 4
+    assert {c.spring.unit_amplitude for c in seen if c.spring.name == "adaptive"} == {4.0}
+    printed = capsys.readouterr().out
+    assert "8 points (8 solved, 0 from the cache, 0 failed)" in printed
+    assert len(json.loads((out / "sweep.json").read_text())) == 8
+    assert main(argv) == 0 and "8 points (0 solved, 8 from the cache" in capsys.readouterr().out
+    (tmp_path / "file").write_text("")
+    for bad in (["--out", str(tmp_path / "file")], ["--revolutions", "0"], ["--starts", "0"]):
+        with pytest.raises(SystemExit):
+            main(["sweep", "--spring", "none", "--cache", str(tmp_path / "c"), *bad])
+        assert bad[0] in capsys.readouterr().err
