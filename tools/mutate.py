@@ -60,7 +60,8 @@ TESTS: dict[str, list[str]] = {
     "convex": ["tests/convex/test_pinned_objectives.py",
                "tests/convex/test_convex_fixed_motion.py"],
     "design": ["tests/design/test_pinned_design.py", "tests/design/test_machine_file.py"],
-    "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_rig_setting.py",
+    "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_pinned_controller.py",
+            "tests/rig/test_rig_setting.py",
             *(f"tests/rig/test_rig.py::{t}" for t in (
                 "test_pi_tracks_constant_speed_and_rejects_a_torque_step",
                 "test_encoder_quantisation_and_speed_estimate", "test_saturation_and_anti_windup",
