@@ -71,7 +71,7 @@ TESTS: dict[str, list[str]] = {
             *(f"tests/rig/test_rig_experiment.py::{t}" for t in (
                 "test_table5_cases", "test_preset_energy_and_breakeven",
                 "test_preset_manoeuvre_reaches_the_target"))],
-    "fem/design": ["tests/fem/design/test_pinned_space.py",
+    "fem/design": ["tests/fem/design/test_pinned_space.py", "tests/fem/design/test_pinned_cost.py",
                    "tests/fem/design/test_fem_design_materials.py",
                    "tests/fem/design/test_fem_design_femm.py"],
     "drivetrain": ["tests/drivetrain/test_pinned_inertia.py", "tests/drivetrain/test_linkage.py"],
