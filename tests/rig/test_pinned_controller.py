@@ -5,10 +5,12 @@ and duration."""
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
+from ams.rig import experiment, ilc
 from ams.rig.controller import PIGains, SpeedController, design_gains
 from ams.rig.cycle import DriveCycle
 from ams.rig.encoder import Encoder
@@ -58,3 +60,30 @@ def test_drive_cycle_by_hand() -> None:
         DriveCycle(600.0, revolutions=0.5)
     with pytest.raises(ValueError, match="tolerance"):
         DriveCycle(600.0, tolerance=1.0)
+
+
+def test_q_filter_is_zero_phase_with_unit_dc_gain() -> None:
+    """The Q-filter (forward and backward low-pass): the response to an impulse far
+    from the ends is symmetric about it and sums to 1; its pole is exp(-2 pi f_c Ts)."""
+    q = ilc.ZeroPhaseFilter(50.0, 8 / 4000.0)
+    assert q.coefficient == pytest.approx(math.exp(-2 * math.pi * 50.0 * 8 / 4000.0))
+    v = np.zeros(201)
+    v[100] = 1.0
+    r = q(v)
+    np.testing.assert_allclose(r[100:], r[100::-1], rtol=1e-9, atol=1e-15)
+    assert np.sum(r) == pytest.approx(1.0, rel=1e-9)
+    assert 0 < r[100] < 1 and np.all(np.diff(r[100:]) < 0)
+    np.testing.assert_allclose(ilc.ZeroPhaseFilter(np.inf, 1e-3)(v), v)
+    with pytest.raises(ValueError, match="q_cutoff"):
+        ilc.IlcSettings(q_cutoff=0.0)
+
+
+def test_speed_violation_and_reductions_by_hand() -> None:
+    run = SimpleNamespace(omega_meas=np.array([1.0, 2.0, 3.0, 4.0]))
+    inputs = experiment.CaseInputs(np.zeros(4), np.zeros(4), (0.0, 0.0),
+                                   lower=np.array([1.5, 1.0, 1.0, 1.0, 0.0]),
+                                   upper=np.array([5.0, 5.0, 2.5, 5.0, 0.0]))
+    share, worst = experiment.speed_violation(run, inputs)
+    assert share == 0.5 and worst == 0.5
+    np.testing.assert_allclose(experiment.reductions([10.0, 4.0], [8.0, 5.0]), [20.0, -25.0])
+    assert experiment.EXPERIMENT_RPMS == tuple(float(r) for r in range(350, 601, 50))
