@@ -73,7 +73,10 @@ TESTS: dict[str, list[str]] = {
                 "test_preset_manoeuvre_reaches_the_target"))],
     "fem/design": ["tests/fem/design/test_pinned_space.py", "tests/fem/design/test_pinned_cost.py",
                    "tests/fem/design/test_fem_design_materials.py",
-                   "tests/fem/design/test_fem_design_femm.py"],
+                   "tests/fem/design/test_fem_design_femm.py",
+                   *(f"tests/fem/design/test_fem_design.py::{t}" for t in (
+                       "test_features_and_eq11_magnet_count", "test_parameter_map_round_trips",
+                       "test_infeasible_vectors_are_rejected_with_a_reason"))],
     "drivetrain": ["tests/drivetrain/test_pinned_inertia.py", "tests/drivetrain/test_linkage.py"],
 }
 
