@@ -49,3 +49,20 @@ def test_a_sink_deeper_than_the_thinnest_magnet_is_refused() -> None:
     with pytest.raises(dsp.InfeasibleDesign, match="sink depth"):
         dsp.to_geometry(space, x)
     assert dsp.GeometryLimits().max_thickness == pytest.approx(0.006)
+
+
+def test_neighbour_gap_by_hand() -> None:
+    """Coverage 0.5, magnets 0 and 1 shifted towards each other by 0.24 pitch: edge to
+    edge 0.52 - 0.5 = 0.02 pitch = 1.8 deg, below the default 1.5 cells of 2.5 deg."""
+    space = dsp.DesignSpace(n_magnets=4, iron=IRON, coverage=(0.5, 0.5))
+    assert space.min_gap == pytest.approx(np.deg2rad(1.5 * 2.5))
+    shift = np.array([[0.24, -0.24, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]])
+    x = dsp.make_vector(space, 0, 0.5, 2e-3, shift)
+    with pytest.raises(dsp.InfeasibleDesign, match="rotor magnets 0 and 1 are 1.80 deg apart"):
+        dsp.to_geometry(space, x)
+    ok = dsp.make_vector(space, 0, 0.5, 2e-3, 0.5 * shift)  # 0.26 pitch = 23.4 deg apart
+    assert len(dsp.to_geometry(space, ok).rotor.magnets) == 4
+    last = np.array([[0.0, 0.0, 0.0, 0.24], [0.0, 0.0, 0.0, 0.0]])
+    last[0, 0] = -0.24  # magnets 3 and 0, across the wrap-around
+    with pytest.raises(dsp.InfeasibleDesign, match="rotor magnets 3 and 0 are 1.80 deg apart"):
+        dsp.to_geometry(space, dsp.make_vector(space, 0, 0.5, 2e-3, last))
