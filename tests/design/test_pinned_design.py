@@ -77,6 +77,7 @@ def _run(p: int = 2) -> DesignRun:
         else:
             values[f.name] = rng.uniform(0.1, 5, p)
     values["weights"] = np.array([0.25, 0.75])
+    values["time"] = np.linspace(0.0, 0.1, 13)  # N + 1 instants of the N torques
     return DesignRun(**values)
 
 
@@ -118,3 +119,23 @@ def test_report_numbers_are_the_runs(tmp_path) -> None:
     assert f"unit amplitude A = {r.unit_amplitude:.4g} N m" in md
     assert f"(Eq. 6) {r.rotor_inertia:.4g} kg m^2; pre-set energy {r.preset_energy:.4g} J" in md
     assert f"no spring {s['mean_rms_none_Nm']:.4g} N m" in md
+
+
+@pytest.mark.parametrize(("old", "new", "words"), [
+    ("resistance = 0.94 ", "resistance = 1500.0 ", ["resistance", "milliohm"]),
+    ("theta_init = [0.0, 1.5708, 3.1416, 4.7124]", "theta_init = [0.0, 6.5]",
+     ["theta_init", "degrees"]),
+])
+def test_unit_slips_just_over_the_guard_are_refused(tmp_path, old, new, words) -> None:
+    """1500 ohm (over the 1000 guard: milliohm) and 6.5 rad (over 2 pi: degrees)."""
+    text = (EXAMPLES / "press.toml").read_text()
+    assert old in text
+    (tmp_path / "press_load.csv").write_text((EXAMPLES / "press_load.csv").read_text())
+    path = tmp_path / "m.toml"
+    path.write_text(text.replace(old, new))
+    with pytest.raises(mc.MachineFileError) as err:
+        mc.load_machine(path)
+    assert all(w in str(err.value) for w in words)
+    ok = text.replace(old, old.replace("0.94", "900.0").replace("4.7124", "6.28"))
+    path.write_text(ok)
+    assert mc.load_machine(path).name
