@@ -5,9 +5,11 @@ improved it last."""
 
 from __future__ import annotations
 
+import argparse
 import csv
 import dataclasses
 import json
+import math
 
 import numpy as np
 import pytest
@@ -90,6 +92,7 @@ def test_a_failed_point_is_cached_as_failed(tmp_path, monkeypatch) -> None:
         assert out.table.success.tolist() == [True, False, True]
         assert out.table.status[1] == "Maximum_Iterations_Exceeded"
         assert out.results[1] is None and np.isnan(out.table.cost[1])
+        assert out.table.iterations[1] == 0 and out.table.warm_source[1] == -1
     # the writers: NaN as an empty CSV cell and as JSON null, design columns by index
     t = first.table
     rows = list(csv.DictReader(t.to_csv(tmp_path / "t.csv").open()))
@@ -133,3 +136,34 @@ def test_cli_builds_the_grid_it_is_asked_for(tmp_path, monkeypatch, capsys) -> N
         with pytest.raises(SystemExit):
             main(["sweep", "--spring", "none", "--cache", str(tmp_path / "c"), *bad])
         assert bad[0] in capsys.readouterr().err
+
+
+def test_cli_values_at_their_bounds() -> None:
+    from ams.adaptive.cli import parse_values
+
+    assert parse_values("pi", "count") == [math.pi]
+    assert parse_values("-pi/2", "count") == [-math.pi / 2]
+    assert parse_values("+2pi", "count") == [2 * math.pi]
+    assert parse_values("600:600:50", "step") == [600.0]  # a == b: one value
+    with pytest.raises(argparse.ArgumentTypeError):
+        parse_values("600:700:0", "step")
+
+
+@pytest.mark.parametrize(("flag", "value"), [("--rpm", "0"), ("--revolutions", "0"),
+                                              ("--torque-limit", "-1")])
+def test_cli_refuses_zero_and_negative(flag, value, capsys) -> None:
+    with pytest.raises(SystemExit):
+        main(["sweep", flag, value])
+    assert flag in capsys.readouterr().err
+
+
+def test_solution_equal_compares_every_column(tmp_path, monkeypatch) -> None:
+    configs = sweep.grid(OcpConfig(rpm=600.0, revolutions=2.0, starts=1), theta_init=THETAS,
+                         springs=[NoSpring()])
+    monkeypatch.setattr(sweep, "run_chain", lambda seed, items, setup, compile: [
+        (i, _point(c, 1.0)) for i, c, _ in items])
+    t = sweep.run(configs, jobs=1, root=tmp_path, progress=False).table
+    other = dataclasses.replace(t, status=np.array(["Solved_To_Acceptable_Level"] * 3))
+    assert t.solution_equal(t) and not t.solution_equal(other)
+    timing = dataclasses.replace(t, wall=t.wall + 1.0)
+    assert t.solution_equal(timing)  # the run's timing is not part of the solution
