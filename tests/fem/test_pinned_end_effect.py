@@ -21,8 +21,8 @@ def _pair() -> SpringGeometry:
 def test_factor_tends_to_one_long_and_is_below_one_short() -> None:
     g = _pair()
     angles = np.array([0.3])
-    long = m3d.end_effect(g, 2.0, angles, long_factor=2.0, n_sub=4)
-    short = m3d.end_effect(g, 0.01, angles, long_factor=2.0, n_sub=4)
+    long = m3d.end_effect(g, 2.0, angles, long_factor=2.0, n_sub=3)
+    short = m3d.end_effect(g, 0.01, angles, long_factor=2.0, n_sub=3)
     assert long.factor == pytest.approx(1.0, abs=0.03)
     assert 0.3 < short.factor < 0.97
     for e in (long, short):
