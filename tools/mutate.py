@@ -22,7 +22,8 @@ Rules:
 * Tests: ``-m "not results"`` on the sub-package's fast test files (:data:`TESTS`),
   stopping at the first failure (``-x``), each mutant with a timeout of 3 x the
   baseline run + 10 s (a timeout counts as killed: the mutant hangs or crawls).
-* A failure caused by a committed result (``StaleResult``, or the conftest's "reads
+* A mutant that breaks the import of a test module counts as killed (pytest exit codes 1, 2
+  and 4). A failure caused by a committed result (``StaleResult``, or the conftest's "reads
   committed results" guard) does not count as a kill: such a mutant is reported as
   "stale" (survived). Results tests are deselected anyway; the guard makes sure.
 * A mutant on a line the baseline run never executes is reported as "uncovered"
@@ -308,7 +309,7 @@ def _child(tree: Path, tests: list[str], log: Path, trace: Path | None, files: l
                                            for f, n in hits)))
     sys.stdout.flush()
     sys.stderr.flush()
-    os._exit(77 if rec.stale else 0 if code == 0 else 1 if code in (1, 2) else 3)
+    os._exit(77 if rec.stale else 0 if code == 0 else 1 if code in (1, 2, 4) else 3)
 
 
 def _run(tree: Path, tests: list[str], log: Path, timeout: float, trace: Path | None = None,
