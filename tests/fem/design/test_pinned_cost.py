@@ -55,3 +55,13 @@ def test_length_mismatch_match_budget_and_cost() -> None:
         dc.axial_length(w, np.zeros(36))
     with pytest.raises(ValueError, match="volume"):
         dc.design_cost(0.1, -1.0, 1.0)
+
+
+def test_nyquist_term_and_a_weak_candidate() -> None:
+    """An even sample count: the alternating (Nyquist) part has no antiderivative and
+    is dropped; a weak candidate (E = 0.1 J/m) still gets its Eq. 12 length."""
+    th = dc.angles(34)
+    alternating = np.cos(17 * th)
+    np.testing.assert_allclose(dc.potential(alternating, n_fine=68), 0.0, atol=1e-12)
+    w = 10.0 * np.sin(2 * th)
+    assert dc.axial_length(w, 0.1 * np.sin(2 * th)) == pytest.approx(100.0, rel=1e-9)
