@@ -98,3 +98,23 @@ def test_each_mismatch_alone_adds_exactly_its_term(name: str) -> None:
         assert 1.0 / (shifted(th, w, 1.0) - shifted(th, w, 0.0)) == pytest.approx(inertia,
                                                                                    rel=1e-12)
     assert dataclasses.replace(m, **{name: False}) == Mismatches()
+
+
+def test_kinetic_energy_substep_and_switches_by_hand() -> None:
+    """The rigid plant's kinetic energy at speed is half its inertia (from the
+    acceleration per torque) times omega^2; the RK4 substep rule; the switches."""
+    m = Mismatches()
+    par = plant.plant_parameters(DESIGN, m)
+    dw = _rhs(m)
+    th, w = 0.7, 5.0
+    inertia = 1.0 / (dw(th, w, 1.0) - dw(th, w, 0.0))
+    assert float(plant.kinetic_energy(np.array([[th, w]]), par)[0]) == pytest.approx(
+        0.5 * inertia * w * w, rel=1e-9)
+    assert plant.max_substep(m, 10.0) == pytest.approx(0.3 / 80.0)
+    stiff = Mismatches(compliance=True)
+    assert plant.max_substep(stiff, 10.0) < 0.3 / 80.0
+    assert plant.ALL_MISMATCHES.active == MISMATCH_NAMES and Mismatches().active == ()
+    assert Mismatches(ripple_order=1).ripple_order == 1
+    with pytest.raises(ValueError, match="cutoff"):
+        RigSettings(rate=4000.0, cutoff=2000.0)  # at Nyquist
+    assert model_link.experiment_ocp_config(600.0).bounds.tolerance == 0.1  # Sec. 5.1: +-10 %
