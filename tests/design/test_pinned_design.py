@@ -139,3 +139,20 @@ def test_unit_slips_just_over_the_guard_are_refused(tmp_path, old, new, words) -
     ok = text.replace(old, old.replace("0.94", "900.0").replace("4.7124", "6.28"))
     path.write_text(ok)
     assert mc.load_machine(path).name
+
+
+def test_table_harmonics_and_inertia_guards(tmp_path) -> None:
+    """32 rows carry at most 15 harmonics; an inertia column over 1000 looks like g m^2."""
+    n = 32
+    th = mech.grid(n)
+    table = {"angle": th, "inertia": 0.2 + 0.05 * np.cos(th), "torque": np.sin(th),
+             "damping": np.zeros(n)}
+    mex.write_table(tmp_path / "t.csv", table)
+    assert mc.read_table(tmp_path / "t.csv", harmonics=15).harmonics == 15
+    with pytest.raises(mc.MachineFileError, match="harmonics = 16"):
+        mc.read_table(tmp_path / "t.csv", harmonics=16)
+    mex.write_table(tmp_path / "g.csv", {**table, "inertia": 1500.0 + 0 * th})
+    with pytest.raises(mc.MachineFileError, match="g m\\^2"):
+        mc.read_table(tmp_path / "g.csv", harmonics=3)
+    mex.write_table(tmp_path / "k.csv", {**table, "inertia": 900.0 + 0 * th})
+    assert mc.read_table(tmp_path / "k.csv", harmonics=3).inertia[0] == 900.0
