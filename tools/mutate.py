@@ -1,5 +1,5 @@
-"""Mutation testing of one sub-package of ``ams``: ``python tools/mutate.py PKG`` (or
-``make mutate PKG=envelope``-style, see the Makefile).
+"""Mutation testing of one sub-package of ``ams``: ``python tools/mutate.py PKG``, or
+``make mutate PKG=adaptive`` (PKG a folder of ``ams``, e.g. ``rig`` or ``fem/design``).
 
 A small AST mutator rather than mutmut or cosmic-ray: neither is in the pinned
 environment, both run the whole test command once per mutant in a fresh interpreter
