@@ -34,13 +34,16 @@ def _result(config: OcpConfig, cost: float, starts: list) -> ocp.OcpResult:
 def solver(monkeypatch):
     """A fake ``ocp.solve``: the warm start fails when ``state["warm_fails"]``, a cold
     solve when ``state["cold_fails"]``; a cold solve reports the multistart's starts."""
-    state = {"warm_fails": False, "cold_fails": False, "infeasible": False, "calls": []}
+    state = {"warm_fails": False, "cold_fails": False, "infeasible": False, "calls": [],
+             "warm_is_multistart": False}
     designs = [np.asarray(d, float) for d in points.start_designs(CONFIG)]
 
     def fake(config, setup=None, n_jobs=1, warm_start=None, compile=True):
         state["calls"].append(warm_start)
         if state["infeasible"]:
             raise OcpInfeasibleError("torque_limit", "too small")
+        if warm_start is not None and state["warm_is_multistart"]:
+            return _result(config, 2.5, [{"design0": d, "iterations": 4} for d in designs])
         if warm_start is not None:
             if state["warm_fails"]:
                 raise OcpSolveError("Restoration_Failed")
@@ -62,6 +65,11 @@ def test_warm_start_used_and_cold_retry(solver) -> None:
     warm = points.solve_point(CONFIG, cold, SETUP, False)
     assert warm.cost == 2.0 and warm.warm_from == cold.config and not warm.cold_retry
     assert warm.total_iterations == 5 and solver["calls"][-1] is cold
+    # ocp.solve fell back to its multistart (the starts are the start designs): cold
+    solver["warm_is_multistart"] = True
+    fell_back = points.solve_point(CONFIG, cold, SETUP, False)
+    assert fell_back.warm_from is None and not fell_back.cold_retry
+    solver["warm_is_multistart"] = False
     solver["warm_fails"] = True
     retry = points.solve_point(CONFIG, cold, SETUP, False)
     assert retry.cost == 3.0 and retry.cold_retry and retry.warm_from is None

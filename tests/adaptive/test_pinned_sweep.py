@@ -96,6 +96,8 @@ def test_a_failed_point_is_cached_as_failed(tmp_path, monkeypatch) -> None:
     # the writers: NaN as an empty CSV cell and as JSON null, design columns by index
     t = first.table
     rows = list(csv.DictReader(t.to_csv(tmp_path / "t.csv").open()))
+    header = (tmp_path / "t.csv").read_text().splitlines()[0].split(",")
+    assert header[header.index("phase") + 1:header.index("phase") + 3] == ["design_0", "design_1"]
     assert [r["cost"] for r in rows] == ["1.0", "", "1.0"]
     assert [r["design_1"] for r in rows] == ["0.0", "", "0.0"] and "design" not in rows[0]
     data = json.loads(t.to_json(tmp_path / "t.json").read_text())
@@ -145,6 +147,9 @@ def test_cli_values_at_their_bounds() -> None:
     assert parse_values("-pi/2", "count") == [-math.pi / 2]
     assert parse_values("+2pi", "count") == [2 * math.pi]
     assert parse_values("600:600:50", "step") == [600.0]  # a == b: one value
+    from ams.adaptive.cli import _positive
+
+    assert _positive()("0.5") == 0.5  # any number > 0, not only those >= 1
     with pytest.raises(argparse.ArgumentTypeError):
         parse_values("600:700:0", "step")
 
