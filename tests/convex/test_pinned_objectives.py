@@ -58,3 +58,24 @@ def test_optimum_is_the_metric_at_the_optimum(objective: str, alpha: float) -> N
                 "energy": ts * np.sum(other * w[:-1]) + ts * SETUP.motor.resistance
                 / SETUP.motor.torque_constant**2 * np.sum(other**2)}[objective]
         assert r.cost <= cost * (1 + 1e-7)
+
+
+def test_torque_map_is_the_drivetrains_trapezoid_step() -> None:
+    """u = u0 + G c along the motion is the motor torque of Eq. 7b's trapezoid step,
+    (w_k+1 - w_k) / Ts = ((u + Q_k) / M_k + (u + Q_k+1) / M_k+1) / 2, with M and Q of
+    the drivetrain's reduced model (ams.drivetrain) for the sine spring of c."""
+    from ams.drivetrain import model
+
+    spring = SineSpring(polar=True)
+    design = np.array([8.0, 0.3])
+    rotor = float(spring.inertia(design, SETUP))
+    c = fsets.design_coefficients(design, SINE)
+    u0, g = fm.torque_map(BASE, SINE.orders, rotor)
+    config = model.DrivetrainConfig(theta_init=BASE.theta_init, spring=spring)
+    mass, q = (np.array(v, float) for v in zip(*(model.reduced_terms(t, w, design, config)
+                                                 for t, w in zip(BASE.theta, BASE.omega,
+                                                                 strict=True)), strict=True))
+    dw = np.diff(BASE.omega) / BASE.sample_time
+    u = (dw - 0.5 * (q[:-1] / mass[:-1] + q[1:] / mass[1:])) / (0.5 * (1 / mass[:-1]
+                                                                       + 1 / mass[1:]))
+    np.testing.assert_allclose(u0 + g @ c, u, rtol=1e-9, atol=1e-9)
