@@ -15,6 +15,11 @@ not replace (another process's sweep points, a result of other inputs), so a swe
 second reproduce running at the same time loses nothing. After a run of every chapter,
 the cached files of the result folders it used that no chapter read are counted; with
 ``prune`` (``--prune``) those written before the run started are removed.
+
+Before each chapter the run prints how long that chapter took the last time it computed
+anything on this machine (a record in the user cache, :func:`ams.repro.cache.user_cache`),
+and before the first the sum of those times: a full recompute takes minutes (the
+adaptive chapter alone about ten), a run that only loads takes seconds.
 """
 
 from __future__ import annotations
@@ -30,6 +35,37 @@ from . import cache
 from .scorecard import result_modules
 
 PREFIX = "ams.results."
+
+
+def _times_path() -> Path:
+    return cache.user_cache() / "reproduce_times.json"
+
+
+def _times() -> dict[str, float]:
+    """Seconds each chapter took the last time it computed a result on this machine."""
+    try:
+        data = json.loads(_times_path().read_text())
+    except (OSError, ValueError):
+        return {}
+    if not isinstance(data, dict):
+        return {}
+    return {k: float(v) for k, v in data.items() if isinstance(v, (int, float))}
+
+
+def _remember(name: str, seconds: float) -> None:
+    times = _times()
+    times[name] = round(seconds, 1)
+    try:
+        _times_path().parent.mkdir(parents=True, exist_ok=True)
+        _times_path().write_text(json.dumps(times, indent=1, sort_keys=True))
+    except OSError:
+        pass  # an estimate only: a read-only cache folder loses nothing else
+
+
+def _estimate(seconds: float | None) -> str:
+    if seconds is None:
+        return "no earlier time on this machine"
+    return f"up to {seconds / 60:.1f} min if it recomputes (last time on this machine)"
 
 
 def _chosen(names: Sequence[str]) -> list[str]:
@@ -104,8 +140,17 @@ def reproduce(names: Sequence[str] = (), everything: bool = False,
     chosen = _chosen(names)
     before = time.time()
     events: list[cache.CacheEvent] = []
+    times = _times()
+    known = [times[n] for n in chosen if n in times]
+    if known:
+        print(f"reproduce: {len(chosen)} chapter(s); recomputing all of them took "
+              f"{sum(known) / 60:.1f} min the last time on this machine"
+              + ("" if len(known) == len(chosen) else
+                 f" ({len(chosen) - len(known)} without an earlier time)")
+              + "; valid cached results load in seconds", flush=True)
     for name in chosen:
-        print(f"== reproduce {name.removeprefix(PREFIX)}", flush=True)
+        print(f"== reproduce {name.removeprefix(PREFIX)} ({_estimate(times.get(name))})",
+              flush=True)
         t0 = time.perf_counter()
         with ExitStack() as stack:
             if not everything:
@@ -114,6 +159,8 @@ def reproduce(names: Sequence[str] = (), everything: bool = False,
             importlib.import_module(name).reproduce()
         events += mine
         computed = sorted({e.name for e in mine if e.event == "computed"})
+        if computed:
+            _remember(name, time.perf_counter() - t0)
         loaded = sum(e.event == "loaded" for e in mine)
         print(f"   {sum(e.event == 'computed' for e in mine)} computed"
               f"{' (' + ', '.join(computed) + ')' if computed else ''}, {loaded} loaded, "

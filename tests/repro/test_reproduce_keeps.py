@@ -38,6 +38,12 @@ def _chapter(monkeypatch, name: str, body) -> None:
     monkeypatch.setattr(repro, "result_modules", lambda: [name])
 
 
+@pytest.fixture(autouse=True)
+def _own_user_cache(tmp_path, monkeypatch):
+    """The run-time record of ``reproduce`` goes to a temporary user cache."""
+    monkeypatch.setenv(cache.CACHE_DIR_ENV, str(tmp_path / "user"))
+
+
 def _entries(folder: Path) -> set[str]:
     return {p.stem for p in folder.glob("*.json")}
 
@@ -128,3 +134,26 @@ def test_a_result_that_cannot_be_stored_is_still_returned(tmp_path):
         warnings.simplefilter("error")
         assert cache.get_or_compute("r", lambda: Value(np.arange(2.0)), {"a": 1}, Value,
                                     root=tmp_path / "ok").x.size == 2
+
+
+def test_reproduce_says_how_long_a_chapter_took_before_it_starts(tmp_path, monkeypatch,
+                                                                 capsys):
+    root = tmp_path / "cache"
+    calls = []
+
+    def chapter() -> None:
+        calls.append(1)
+        cache.get_or_compute("t", lambda: Value(np.zeros(1)), {"n": len(calls)}, Value,
+                             root=root, module="ams.core.angles")
+        time.sleep(0.2)
+
+    _chapter(monkeypatch, "stand_in_chapter", chapter)
+    repro.reproduce(root=root)
+    first = capsys.readouterr().out
+    assert "no earlier time on this machine" in first
+    recorded = repro._times()["stand_in_chapter"]
+    assert 0.2 <= recorded < 30
+    repro.reproduce(root=root)  # computes again (new inputs): the estimate is printed first
+    out = capsys.readouterr().out
+    assert out.index("took") < out.index("== reproduce")
+    assert f"up to {recorded / 60:.1f} min" in out

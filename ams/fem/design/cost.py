@@ -265,7 +265,8 @@ def evaluate_in(problem: DesignProblem, x: np.ndarray,
         tc = torque_sweep(model, angles(len(wanted)), problem.tol, with_maxwell=False)
         mis, length = mismatch(wanted, tc.torque)
     except (InfeasibleDesign, ConvergenceError, ValueError) as err:
-        return Evaluation(xt, np.inf, 0.0, np.nan, (), str(err), time.perf_counter() - t0)
+        # no match for a candidate that was not solved: NaN, never a 0 % that reads as scored
+        return Evaluation(xt, np.inf, np.nan, np.nan, (), str(err), time.perf_counter() - t0)
     vol = length * magnet_area(geom)
     return Evaluation(xt, mis, 100.0 * max(0.0, 1.0 - mis), length,
                       tuple(float(v) for v in tc.torque), "", time.perf_counter() - t0,

@@ -112,7 +112,8 @@ class Evaluator:
                         d = json.loads(line)
                         bad = bool(d["reason"])
                         ev = Evaluation(tuple(d["x"]), np.inf if bad else float(d["mismatch"]),
-                                        d["match"], np.nan if bad else float(d["length"]),
+                                        np.nan if bad else float(d["match"]),
+                                        np.nan if bad else float(d["length"]),
                                         tuple(d["torque"]), d["reason"], d["seconds"],
                                         np.nan if bad else float(d["volume"]),
                                         np.inf if bad else float(d["cost"]))
@@ -160,7 +161,8 @@ class Evaluator:
             self.n_failed += bool(ev.reason)
             if self.best is None or ev.cost < self.best.cost:
                 self.best = ev
-            self.history.append(self.best.mismatch)
+            # NaN until a candidate was solved: a failed one has no match to report
+            self.history.append(np.nan if self.best.reason else self.best.mismatch)
             self.costs.append(self.best.cost)
             self.bar.update(1)
             self.bar.set_postfix(match=f"{self.best.match:.2f} %")
@@ -172,7 +174,8 @@ class Evaluator:
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             d = {"x": ev.x, "mismatch": ev.mismatch if np.isfinite(ev.mismatch) else 1e300,
-                 "match": ev.match, "length": ev.length if np.isfinite(ev.length) else -1.0,
+                 "match": ev.match if np.isfinite(ev.match) else -1.0,
+                 "length": ev.length if np.isfinite(ev.length) else -1.0,
                  "torque": ev.torque, "reason": ev.reason, "seconds": ev.seconds,
                  "volume": ev.volume if np.isfinite(ev.volume) else -1.0,
                  "cost": ev.cost if np.isfinite(ev.cost) else 1e300}

@@ -73,7 +73,7 @@ def test_infeasible_vectors_are_rejected_with_a_reason(wanted):
         with pytest.raises(dsp.InfeasibleDesign, match=reason):
             dsp.to_geometry(space, v)
         ev = dc.evaluate(space, wanted, v, COARSE)  # never raises, never meshes
-        assert ev.mismatch == np.inf and ev.match == 0.0 and ev.reason and ev.seconds < 0.1
+        assert ev.mismatch == np.inf and np.isnan(ev.match) and ev.reason and ev.seconds < 0.1
 
 
 def test_eq12_length_matches_the_energies(wanted):
