@@ -31,6 +31,10 @@ from ams.springs.kinds import NoSpring
 GOAL_SOLVE = 0.23  # s, one co-design solve (solver built)
 GOAL_MULTISTART = 1.5  # s, 5 starts in 2 processes, repeated call
 GOAL_FATROP = 0.4  # fatrop solve / IPOPT solve (same start, side by side in one process)
+#: The structure-exploiting solver's goals: 5 starts in 2 processes (repeated call) and
+#: the envelope sizing (timed by bench/bench_adaptive.py, not here).
+GOAL_MULTISTART_FAST = 0.4  # s
+GOAL_ENVELOPE_FAST = 90.0  # s
 
 
 def load() -> str:
@@ -179,12 +183,15 @@ def main() -> None:
                         ("repeated call in that process, solvers and worker warm",
                          float(np.median(repeats)))):
         print(f"5-start multistart, 2 processes ({label}; median of 3): {wall:.3f} s"
-              f" -> ratio to goal {wall / GOAL_MULTISTART:.2f} ({load()})")
+              f" -> ratio to goal {wall / GOAL_MULTISTART:.2f}, to the structure-exploiting"
+              f" goal ({GOAL_MULTISTART_FAST} s) {wall / GOAL_MULTISTART_FAST:.2f} ({load()})")
     t0 = time.perf_counter()
     ocp.solve(cfg, n_jobs=1)
     wall = time.perf_counter() - t0
     print(f"5-start multistart, 1 process: {wall:.3f} s -> ratio {wall / GOAL_MULTISTART:.2f}"
           f" ({load()})")
+    print(f"envelope sizing: goal {GOAL_ENVELOPE_FAST:.0f} s with a structure-exploiting solver;"
+          f" not run here (bench/bench_adaptive.py times it, with IPOPT, against its own goal)")
 
 
 _FRESH = """
