@@ -26,7 +26,18 @@ factorisation of the whole banded KKT system here. Over the envelope sizing's co
 starts (24 points x 5 starts, unit amplitudes 2 and 16 N m) fatrop reaches the
 point's best from 229 of the 240 starts (IPOPT from 198) and fails once (IPOPT
 never), in 3.1 times IPOPT's wall time. So this solver is kept as an independent
-check of the IPOPT one, not as the default.
+check of the IPOPT one, not as the default. CasADi's set-up of the fatrop solver
+grows with the square of the horizon (0.07 s at N = 200, 0.14 s at N = 300, 6.2-6.4 s
+at N = 2100), so the paper-size solver costs some 6 s per process before its first
+solve.
+
+The next lever tried, CasADi's ``sqpmethod`` with HPIPM (also a Riccati-based
+interior point, for the QPs) on the same stage form (``bench/bench_sqp_hpipm.py``, one
+revolution, N = 300), does not pay either: from the multistart's start HPIPM fails on
+the first QPs (its speed and robust modes, up to 300 iterations) and the SQP stops
+after 5 iterations 17 % away from the optimal design (with 100 iterations and failed
+QPs ignored it ends infeasible); started at IPOPT's optimum it stays there in 2
+iterations, but each costs 0.13-0.38 s, 2-5 times IPOPT's whole solve (0.05-0.07 s).
 """
 
 from __future__ import annotations

@@ -51,6 +51,12 @@ UPGRADE_AFTER = 3.0
 #: of the envelope's 25 slowest starts ran into a 6 s limit where they took 1-3 s),
 #: no NLP scaling and no second-order corrections (faster on some starts, slower on
 #: others: the envelope as a whole no faster), SPRAL (twice as slow as MUMPS here).
+#: Measured again beside these settings in one process (the multistart's five starts at
+#: 600 RPM, ratio of the median fastest-of-3 times, loaded machine): ``mu_oracle``
+#: probing 1.27 (25-41 iterations where these take 19-26) and loqo 1.02 (22-39), MUMPS
+#: scaling 0 0.95 and ``linear_system_scaling`` none 0.96 (the same iterations: noise),
+#: ``bound_push = bound_frac = 1e-4`` 0.93 (19-23 iterations; optimum moved by 6e-8),
+#: ``mehrotra_algorithm`` fails (1000 iterations). None is near the 0.4 goal.
 IPOPT_OPTIONS = {
     "ipopt.print_level": 0,
     "calc_lam_p": False,
