@@ -88,11 +88,26 @@ def test_same_optimum_small(basis: str) -> None:
         _same_optimum(config, d0)
 
 
+@pytest.mark.results
 def test_same_optimum_paper_size() -> None:
-    """The paper's problem (600 RPM, N = 2100), one start of the multistart."""
-    config = OcpConfig()
-    _, s_f = _same_optimum(config, guess.start_designs(config)[2])
-    assert s_f["return_status"] == "Solve_Succeeded" and s_f["iter_count"] > 0
+    """The paper's problem (600 RPM, N = 2100; Table 3's spring case), read from the
+    cache: from each of the multistart's starts fatrop reaches IPOPT's cost and design
+    from the same start (1e-6 relative), so both multistarts have the same best."""
+    from ams.results import fixed_spring
+    from ams.results.fixed_spring import solvers
+
+    ipopt, fat = fixed_spring.table3()[1], solvers.table3_fatrop()
+    assert fat.config == ipopt.config
+    assert len(fat.starts) == len(ipopt.starts) == len(guess.start_designs(OcpConfig()))
+    for s_i, s_f in zip(ipopt.starts, fat.starts, strict=True):
+        assert s_f["design0"] == s_i["design0"]
+        assert s_f["success"] and s_i["success"] and s_f["solver"] == "fatrop"
+        assert s_f["cost"] == pytest.approx(s_i["cost"], rel=1e-6)
+        np.testing.assert_allclose(s_f["design"], s_i["design"], rtol=1e-6)
+    assert fat.cost == pytest.approx(ipopt.cost, rel=1e-6)
+    np.testing.assert_allclose(fat.design, ipopt.design, rtol=1e-6)
+    scale = np.abs(ipopt.torque).max()
+    np.testing.assert_allclose(fat.torque, ipopt.torque, rtol=0, atol=1e-4 * scale)
 
 
 def test_fixed_design_stays_fixed() -> None:
