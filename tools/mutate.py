@@ -59,7 +59,8 @@ TESTS: dict[str, list[str]] = {
                      "test_grid_and_chains", "test_neighbours", "test_bad_arguments_raise",
                      "test_cli_bad_flags_name_the_flag", "test_cli_ranges"))],
     "convex": ["tests/convex/test_pinned_objectives.py",
-               "tests/convex/test_convex_fixed_motion.py"],
+               "tests/convex/test_convex_fixed_motion.py", "tests/convex/test_convex_path.py",
+               "tests/convex/test_convex_alternation.py"],
     "design": ["tests/design/test_pinned_design.py", "tests/design/test_machine_file.py"],
     "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_pinned_controller.py",
             "tests/rig/test_rig_setting.py",
@@ -78,7 +79,9 @@ TESTS: dict[str, list[str]] = {
                    *(f"tests/fem/design/test_fem_design.py::{t}" for t in (
                        "test_features_and_eq11_magnet_count", "test_parameter_map_round_trips",
                        "test_infeasible_vectors_are_rejected_with_a_reason"))],
-    "drivetrain": ["tests/drivetrain/test_pinned_inertia.py", "tests/drivetrain/test_linkage.py"],
+    "drivetrain": ["tests/drivetrain/test_pinned_inertia.py", "tests/drivetrain/test_linkage.py",
+                   "tests/drivetrain/test_drivetrain.py", "tests/drivetrain/test_sim.py",
+                   "tests/drivetrain/test_pinned_targets.py"],
 }
 
 #: Third-party modules the parent imports once (the children inherit them by fork).
