@@ -74,6 +74,7 @@ TESTS: dict[str, list[str]] = {
                 "test_table5_cases", "test_preset_energy_and_breakeven",
                 "test_preset_manoeuvre_reaches_the_target"))],
     "fem/design": ["tests/fem/design/test_pinned_space.py", "tests/fem/design/test_pinned_cost.py",
+                   "tests/fem/design/test_pinned_search.py",
                    "tests/fem/design/test_fem_design_materials.py",
                    "tests/fem/design/test_fem_design_femm.py",
                    *(f"tests/fem/design/test_fem_design.py::{t}" for t in (
