@@ -84,7 +84,8 @@ TESTS: dict[str, list[str]] = {
                        "test_infeasible_vectors_are_rejected_with_a_reason"))],
     "drivetrain": ["tests/drivetrain/test_pinned_inertia.py", "tests/drivetrain/test_linkage.py",
                    "tests/drivetrain/test_drivetrain.py", "tests/drivetrain/test_sim.py",
-                   "tests/drivetrain/test_pinned_targets.py"],
+                   "tests/drivetrain/test_pinned_targets.py",
+                   "tests/drivetrain/test_pinned_guards.py"],
 }
 
 #: Third-party modules the parent imports once (the children inherit them by fork).
