@@ -77,6 +77,7 @@ TESTS: dict[str, list[str]] = {
                 "test_preset_manoeuvre_reaches_the_target"))],
     "fem/design": ["tests/fem/design/test_pinned_space.py", "tests/fem/design/test_pinned_cost.py",
                    "tests/fem/design/test_pinned_search.py",
+                   "tests/fem/design/test_pinned_femm_regions.py",
                    "tests/fem/design/test_fem_design_materials.py",
                    "tests/fem/design/test_fem_design_femm.py",
                    *(f"tests/fem/design/test_fem_design.py::{t}" for t in (
