@@ -83,6 +83,19 @@ TESTS: dict[str, list[str]] = {
                    *(f"tests/fem/design/test_fem_design.py::{t}" for t in (
                        "test_features_and_eq11_magnet_count", "test_parameter_map_round_trips",
                        "test_infeasible_vectors_are_rejected_with_a_reason"))],
+    # springs: all but test_unit_energy_is_integral_of_torque (13 s of quadrature)
+    "springs": ["tests/springs/test_fourier.py",
+                *(f"tests/springs/test_springs.py::{t}" for t in (
+                "test_sum_of_sines_identity", "test_eq4_closed_form",
+                "test_eq4_inverse_round_trip",
+                "test_minimal_setting_cancels_only_with_npp_in_eq4",
+                "test_fourier_spring_energy_is_integral_of_torque",
+                "test_polar_fourier_series_is_the_sum_of_its_units",
+                "test_barrier_and_equilibria", "test_prototype_min_and_max_settings",
+                "test_prototype_reachable_and_inverse",
+                "test_preset_energy_prototype", "test_rotor_inertia_scaling_law",
+                "test_models_evaluate_on_casadi_symbols", "test_bad_amplitude",
+                "test_bad_order", "test_bad_inverse_reading_and_kinds"))],
     "drivetrain": ["tests/drivetrain/test_pinned_inertia.py", "tests/drivetrain/test_linkage.py",
                    "tests/drivetrain/test_drivetrain.py", "tests/drivetrain/test_sim.py",
                    "tests/drivetrain/test_pinned_targets.py",
