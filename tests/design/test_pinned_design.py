@@ -115,9 +115,9 @@ def test_report_numbers_are_the_runs(tmp_path) -> None:
             assert row[key] == getattr(r, f)[i], key
     md = paths["md"].read_text()
     assert f"axial length {r.fe_length * 1e3:.4g} mm per unit" in md
-    assert f"rotor inertia {r.fe_rotor_inertia:.4g} kg m^2 for two" in md
+    assert f"rotor inertia {r.fe_rotor_inertia:.4g} kg m² for two" in md
     assert f"unit amplitude A = {r.unit_amplitude:.4g} N m" in md
-    assert f"(Eq. 6) {r.rotor_inertia:.4g} kg m^2; pre-set energy {r.preset_energy:.4g} J" in md
+    assert f"(Eq. 6) {r.rotor_inertia:.4g} kg m²; pre-set energy {r.preset_energy:.4g} J" in md
     assert f"no spring {s['mean_rms_none_Nm']:.4g} N m" in md
 
 
