@@ -80,9 +80,9 @@ TESTS: dict[str, list[str]] = {
                    "tests/fem/design/test_pinned_femm_regions.py",
                    "tests/fem/design/test_fem_design_materials.py",
                    "tests/fem/design/test_fem_design_femm.py",
-                   *(f"tests/fem/design/test_fem_design.py::{t}" for t in (
-                       "test_features_and_eq11_magnet_count", "test_parameter_map_round_trips",
-                       "test_infeasible_vectors_are_rejected_with_a_reason"))],
+                   "tests/fem/design/test_fem_design_profiles.py",
+                   "tests/fem/design/test_failed_evaluations.py",
+                   "tests/fem/design/test_fem_design.py"],  # its FE end-to-end test: 4 s
     # springs: all but test_unit_energy_is_integral_of_torque (13 s of quadrature)
     "springs": ["tests/springs/test_fourier.py",
                 *(f"tests/springs/test_springs.py::{t}" for t in (
