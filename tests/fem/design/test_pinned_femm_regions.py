@@ -47,6 +47,7 @@ def test_every_label_is_its_regions(geometry) -> None:
                         rf'mi_setblockprop\("([^"]+)", 0, [\d.]+, "", ("[^"]+"|0), (\d), 0\)',
                         text)
     assert len(labels) == text.count("mi_addblocklabel(")
+    segs = re.findall(rf"mi_addsegment\({NUM}, {NUM}, {NUM}, {NUM}\)", text)
     radii = np.concatenate([geometry.rotor.breakpoints(), geometry.stator.breakpoints()])
     edges = np.mod([e for m in geometry.magnets() for e in m.edges()], TWO_PI)
     g1, g2 = geometry.gap
@@ -74,7 +75,27 @@ def test_every_label_is_its_regions(geometry) -> None:
     rs = np.array([1e-3 * np.hypot(float(x), float(y)) for x, y, *_ in labels])
     for r in rs:
         if not any(lo < r < hi for lo, hi in bands):
-            assert np.sum(np.abs(rs - r) < 1e-9) == 1, r
+            assert np.sum(np.abs(rs - r) < 1e-8) == 1, r
+    # a layer inside a band: one label in each sector between consecutive magnet edges
+    for part, (lo, hi) in zip((geometry.rotor, geometry.stator), bands, strict=True):
+        cuts = np.unique(np.round(np.mod([e for m in part.magnets for e in m.edges()],
+                                          TWO_PI), 12))
+        for r in np.unique(np.round(rs[(rs > lo) & (rs < hi)], 8)):
+            at = [np.mod(np.arctan2(float(y), float(x)), TWO_PI) for x, y, *_ in labels
+                  if abs(1e-3 * np.hypot(float(x), float(y)) - r) < 1e-8]
+            sector = np.searchsorted(cuts, at) % cuts.size
+            assert len(at) == cuts.size and len(set(sector)) == cuts.size, r
+    # radial segments only across a band (a segment elsewhere splits a labelled region)
+    for s in segs:
+        r0, r1 = (1e-3 * np.hypot(float(s[i]), float(s[i + 1])) for i in (0, 2))
+        assert any(lo - 5e-9 <= r0 and r1 <= hi + 5e-9 for lo, hi in bands), (r0, r1)
+    # A = 0 on both halves of the rotor's inner and the stator's outer circle
+    picks = re.findall(rf"mi_selectarcsegment\({NUM}, {NUM}\)", text)
+    for r in (geometry.rotor.r_in, geometry.stator.r_out):
+        at = [np.mod(np.arctan2(float(y), float(x)), TWO_PI) for x, y in picks
+              if abs(1e-3 * np.hypot(float(x), float(y)) - r) < 1e-8]
+        assert len(at) == 2 and sum(0.01 < a < np.pi - 0.01 for a in at) == 1
+        assert sum(np.pi + 0.01 < a < TWO_PI - 0.01 for a in at) == 1
     gap_air = [float(np.hypot(float(x), float(y))) * 1e-3 for x, y, n, _, _ in labels
                if g1 < 1e-3 * np.hypot(float(x), float(y)) < g2]
     assert len(gap_air) == 2
@@ -82,7 +103,6 @@ def test_every_label_is_its_regions(geometry) -> None:
     circle = float(re.search(r"mi_selectcircle\(0, 0, ([\d.]+), 4\)", text)[1]) * 1e-3
     assert g1 < circle < 0.5 * (g1 + g2)
     # each magnet's two edges are radial segments across its ring's magnet band
-    segs = re.findall(rf"mi_addsegment\({NUM}, {NUM}, {NUM}, {NUM}\)", text)
     for m in geometry.magnets():
         for e in m.edges():
             hits = [s for s in segs
@@ -90,7 +110,7 @@ def test_every_label_is_its_regions(geometry) -> None:
                            - np.pi) < 1e-6]
             inner = min(1e-3 * np.hypot(float(s[0]), float(s[1])) for s in hits)
             outer = max(1e-3 * np.hypot(float(s[2]), float(s[3])) for s in hits)
-            assert inner <= m.r_in + 1e-9 and outer >= m.r_out - 1e-9
+            assert inner <= m.r_in + 5e-9 and outer >= m.r_out - 5e-9
     # the circles bounding each magnet are cut at its edges: a node at each corner
     nodes = np.array([(1e-3 * float(x), 1e-3 * float(y))
                       for x, y in re.findall(rf"mi_addnode\({NUM}, {NUM}\)", text)])
