@@ -24,8 +24,8 @@ def test_pi_design_rule_by_hand() -> None:
     assert g.ki == pytest.approx(0.012 * wc * wc / 4.0, rel=1e-15)
     assert g.tracking_time == pytest.approx(4.0 / wc, rel=1e-15)
     assert design_gains(15.0, 0.012, ratio=2.0).ki == pytest.approx(2 * g.ki)
-    # the rig's defaults: 15 Hz on the nominal inertia, the drive's encoder
-    assert RigSettings().gains == design_gains(15.0, NOMINAL_INERTIA)
+    # the rig's defaults: 25 Hz on the nominal inertia, the drive's encoder
+    assert RigSettings().gains == design_gains(25.0, NOMINAL_INERTIA)
     assert RigSettings().cpr == Encoder().cpr == 8192
 
 
