@@ -62,7 +62,7 @@ TESTS: dict[str, list[str]] = {
                "tests/convex/test_convex_fixed_motion.py", "tests/convex/test_convex_path.py",
                "tests/convex/test_convex_alternation.py"],
     "design": ["tests/design/test_pinned_design.py", "tests/design/test_pinned_run.py",
-               "tests/design/test_pinned_cli.py",
+               "tests/design/test_pinned_cli.py", "tests/design/test_pinned_drivable.py",
                "tests/design/test_machine_file.py"],
     "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_pinned_controller.py",
             "tests/rig/test_pinned_preset.py", "tests/rig/test_pinned_rig_run.py",
