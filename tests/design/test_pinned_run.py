@@ -71,6 +71,7 @@ def fakes(monkeypatch, tmp_path):
     def sweep_run(configs, setup, jobs, root, progress):
         spring = configs[0].spring
         log["sweeps"].append(spring)
+        log["root"] = root
         res = (none if isinstance(spring, NoSpring) else
                SINE if isinstance(spring, SineSpring) else ADAPT)
         msg = ["ok" if r is not None else "torque limit" for r in res]
@@ -95,6 +96,7 @@ def fakes(monkeypatch, tmp_path):
     monkeypatch.setattr(dr, "fingerprint", lambda r: repr(r.rms))
     monkeypatch.setattr(dr.envelope, "size_amplitude", size_amplitude)
     log["none"] = none
+    log["tmp"] = tmp_path
     return log
 
 
@@ -111,6 +113,7 @@ def test_design_run_columns_by_hand(fakes) -> None:
     np.testing.assert_allclose(run.sine_phase, [0.2, -0.1])
     # point 1's adaptive solution (7 N m) is 17 % worse than the sine's: solved again from
     # Eq. 4's inverse of the sine's resultant, capped at 2A = 8 N m; the cheaper kept
+    assert fakes["root"] == fakes["tmp"] / "design"  # the user cache's design folder
     assert len(fakes["starts"]) == 1 and res["adaptive"][1] is REPAIRED
     start = fakes["starts"][0]
     assert start.rms == 6.0  # the sine solution with the unit angles as its design
