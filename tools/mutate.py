@@ -80,6 +80,7 @@ TESTS: dict[str, list[str]] = {
                    "tests/fem/design/test_pinned_search.py",
                    "tests/fem/design/test_pinned_femm_regions.py",
                    "tests/fem/design/test_pinned_features.py",
+                   "tests/fem/design/test_pinned_profiles.py",
                    "tests/fem/design/test_fem_design_materials.py",
                    "tests/fem/design/test_fem_design_femm.py",
                    "tests/fem/design/test_fem_design_profiles.py",
