@@ -66,6 +66,8 @@ TESTS: dict[str, list[str]] = {
                "tests/design/test_machine_file.py"],
     "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_pinned_controller.py",
             "tests/rig/test_pinned_preset.py", "tests/rig/test_pinned_rig_run.py",
+            "tests/rig/test_rig_calibration.py", "tests/rig/test_ilc_status.py",
+            "tests/rig/test_rig_defaults.py",
             "tests/rig/test_rig_setting.py",
             *(f"tests/rig/test_rig.py::{t}" for t in (
                 "test_pi_tracks_constant_speed_and_rejects_a_torque_step",
