@@ -59,3 +59,10 @@ def test_manoeuvre_sequence() -> None:
     assert abs(r.theta[-1]) < 0.01
     assert r.energy == pytest.approx(r.energy_mechanical + r.energy_electrical)
     assert r.peak == pytest.approx(np.max(np.abs(r.torque)))
+
+
+@pytest.mark.parametrize("name", ["duration", "stator_inertia", "bandwidth", "rate"])
+def test_settings_refuse_zero(name: str) -> None:
+    with pytest.raises(ValueError, match=name):
+        preset.PresetManoeuvre(**{name: 0.0})
+    assert preset.PresetManoeuvre(stator_damping=0.0).stator_damping == 0.0
