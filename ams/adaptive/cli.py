@@ -84,7 +84,9 @@ def _positive_int():
     return parse
 
 
-def _positive():
+def positive():
+    """An argparse type: any number > 0 (its unit, N m, s or revolutions, is the option's),
+    written as the CLI reads numbers (``2pi``, ``1e-3``)."""
     def parse(text: str) -> float:
         value = _number(text)
         if value <= 0:
@@ -120,13 +122,13 @@ def add_parser(sub: Any) -> argparse.ArgumentParser:
                    "(b excluded; default 3.3)")
     p.add_argument("--spring", type=_springs, default=["adaptive"],
                    help=f"spring kind(s), comma list of {'|'.join(SPRINGS)} (default adaptive)")
-    p.add_argument("--unit-amplitude", type=_positive(), default=None,
+    p.add_argument("--unit-amplitude", type=positive(), default=None,
                    help="amplitude of each adaptive unit in N m (default 10)")
-    p.add_argument("--revolutions", type=_positive(), default=10.0,
+    p.add_argument("--revolutions", type=positive(), default=10.0,
                    help="crank revolutions of the horizon (default 10)")
     p.add_argument("--starts", type=_positive_int(), default=5,
                    help="multistart count of a cold point (default 5)")
-    p.add_argument("--torque-limit", type=_positive(), default=20.0,
+    p.add_argument("--torque-limit", type=positive(), default=20.0,
                    help="motor torque limit in N m (default 20)")
     p.add_argument("--jobs", type=_positive_int(), default=1,
                    help="parallel tasks (default 1)")

@@ -262,7 +262,7 @@ def read_table(path: Path, harmonics: int, shaft_inertia: float = 0.0) -> mech.T
     return table
 
 
-def _check_drivable(path: Path, machine: Machine) -> None:
+def check_drivable(path: Path, machine: Machine) -> None:
     """A necessary condition at every speed of the envelope: over the ``revolutions`` at
     speeds within ``(1 -+ tolerance)`` of the mean, the motor (at most ``torque_limit``)
     must do the work of the Coulomb friction (at least ``T_c tanh(omega_low / omega_s)``
@@ -377,7 +377,7 @@ def load_machine(path: str | Path) -> Machine:
         configs(machine, NoSpring(machine.order))
     except ValueError as exc:
         raise MachineFileError(f"{path.name}: [envelope]: {exc}") from None
-    _check_drivable(path, machine)
+    check_drivable(path, machine)
     return machine
 
 

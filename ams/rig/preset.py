@@ -100,7 +100,13 @@ class PresetResult:
     duration: float
 
 
-def _rhs(settings: PresetManoeuvre, start: tuple[float, float], setup: Setup) -> ca.Function:
+def preset_dynamics(settings: PresetManoeuvre, start: tuple[float, float],
+                    setup: Setup) -> ca.Function:
+    """The pre-set manoeuvre's equations of motion (Sec. 5.3): ``f(x, u, p) = dx/dt`` with
+    the state ``x`` = (crank angle (rad), crank speed (rad/s), stator 1 angle (rad) and
+    speed (rad/s), stator 2 angle and speed), the motor torque ``u`` (N m) and the free
+    flags ``p`` (1: that stator is released, 0: braked); ``start``: the units' settings
+    (rad) at the start; the crank's reduced inertia includes the spring rotor (Eq. 6)."""
     x, u, p = ca.SX.sym("x", 6), ca.SX.sym("u"), ca.SX.sym("p", 2)  # p: stator free flags
     th, w = x[0], x[1]
     mass, q = drivetrain.reduced_terms(th, w, np.zeros(2), linkage_config(EXPERIMENT_THETA_INIT),
@@ -147,7 +153,7 @@ def simulate_preset(start: tuple[float, float], target: tuple[float, float],
             check_instance(name, value, kind)
     st = settings if settings is not None else PresetManoeuvre()
     s = setup if setup is not None else default_setup()
-    rhs = _rhs(st, (float(start[0]), float(start[1])), s)
+    rhs = preset_dynamics(st, (float(start[0]), float(start[1])), s)
     ts = 1.0 / st.rate
     steps = int(round(st.duration / 5 * st.rate))
     j_nom = float(drivetrain.reduced_terms(0.0, 0.0, np.zeros(2), linkage_config(), s)[0])

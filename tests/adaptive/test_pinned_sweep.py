@@ -147,9 +147,9 @@ def test_cli_values_at_their_bounds() -> None:
     assert parse_values("-pi/2", "count") == [-math.pi / 2]
     assert parse_values("+2pi", "count") == [2 * math.pi]
     assert parse_values("600:600:50", "step") == [600.0]  # a == b: one value
-    from ams.adaptive.cli import _positive
+    from ams.adaptive.cli import positive
 
-    assert _positive()("0.5") == 0.5  # any number > 0, not only those >= 1
+    assert positive()("0.5") == 0.5  # any number > 0, not only those >= 1
     with pytest.raises(argparse.ArgumentTypeError):
         parse_values("600:700:0", "step")
 

@@ -39,6 +39,6 @@ def test_drivable_at_the_threshold() -> None:
     m = dataclasses.replace(base, setup=s, rpm=(30.0, 60.0), revolutions=4.0, tolerance=0.2)
     t_star = _threshold(m)
     assert t_star > 0.3
-    mc._check_drivable(Path("m.toml"), dataclasses.replace(m, torque_limit=1.001 * t_star))
+    mc.check_drivable(Path("m.toml"), dataclasses.replace(m, torque_limit=1.001 * t_star))
     with pytest.raises(mc.MachineUnsolvable, match="any of its speeds"):
-        mc._check_drivable(Path("m.toml"), dataclasses.replace(m, torque_limit=0.999 * t_star))
+        mc.check_drivable(Path("m.toml"), dataclasses.replace(m, torque_limit=0.999 * t_star))

@@ -6,6 +6,8 @@ writes into the same folder at the same time; the user's caches live outside
 from __future__ import annotations
 
 import dataclasses
+import json
+import os
 import subprocess
 import sys
 import time
@@ -151,7 +153,8 @@ def test_reproduce_says_how_long_a_chapter_took_before_it_starts(tmp_path, monke
     repro.reproduce(root=root)
     first = capsys.readouterr().out
     assert "no earlier time on this machine" in first
-    recorded = repro._times()["stand_in_chapter"]
+    record = Path(os.environ[cache.CACHE_DIR_ENV]) / "reproduce_times.json"
+    recorded = json.loads(record.read_text())["stand_in_chapter"]
     assert 0.2 <= recorded < 30
     repro.reproduce(root=root)  # computes again (new inputs): the estimate is printed first
     out = capsys.readouterr().out

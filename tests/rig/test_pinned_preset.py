@@ -19,7 +19,7 @@ START, TARGET = model_link.MINIMAL_SETTING, (-0.57, 0.25)
 
 def test_rhs_by_hand() -> None:
     st, s = preset.PresetManoeuvre(), default_setup()
-    rhs = preset._rhs(st, START, s)
+    rhs = preset.preset_dynamics(st, START, s)
     x = np.array([0.4, 3.0, 0.1, -0.5, -0.2, 0.7])
     u = 2.0
     mass, q = drivetrain.reduced_terms(0.4, 3.0, np.zeros(2),
