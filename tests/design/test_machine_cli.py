@@ -39,7 +39,7 @@ rpm = RPMS
 theta_init = [0.0, 3.0]
 revolutions = 1.0
 tolerance = 0.1
-sample_time = 0.01
+sample_time = SAMPLE
 torque_limit = LIMIT
 
 [spring]
@@ -51,13 +51,13 @@ size_candidates = [0.1, 0.2]
 """
 
 
-def _machine(tmp_path, rpms="[60.0]", limit="5.0"):
+def _machine(tmp_path, rpms="[60.0]", limit="5.0", sample="0.01"):
     th = mech.grid(32)
     mex.write_table(tmp_path / "tiny.csv", {
         "angle": th, "inertia": 0.005 * (1 + 0.5 * np.cos(2 * th)),
         "torque": 0.05 * np.sin(th), "damping": np.zeros(32)})
     path = tmp_path / "tiny.toml"
-    path.write_text(TINY.replace("RPMS", rpms).replace("LIMIT", limit))
+    path.write_text(TINY.replace("RPMS", rpms).replace("LIMIT", limit).replace("SAMPLE", sample))
     return path
 
 
@@ -82,7 +82,8 @@ def test_design_cli_writes_the_report(tmp_path, capsys):
 
 @pytest.mark.results  # reads the FE unit design if it is committed
 def test_design_cli_names_the_point_that_cannot_be_driven(tmp_path, capsys):
-    path = _machine(tmp_path, rpms="[60.0, 1200.0]", limit="0.3")
+    # 2.5 ms: 10 samples per period of the spring order at 1200 RPM (no aliasing warning)
+    path = _machine(tmp_path, rpms="[60.0, 1200.0]", limit="0.3", sample="0.0025")
     out = tmp_path / "report"
     assert main(["design", str(path), "--out", str(out), "--quiet"]) == 1
     err = capsys.readouterr().err
