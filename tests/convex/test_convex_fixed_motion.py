@@ -60,7 +60,7 @@ def test_two_solvers_agree_on_every_objective(table3) -> None:
     for objective in fm.OBJECTIVES:
         a = fm.size_spring(motion, SINE, inertia=1.5e-5, objective=objective)
         b = fm.size_spring(motion, SINE, inertia=1.5e-5, objective=objective, solver="SCS",
-                           solver_options={"eps": 1e-9, "max_iters": 200000})
+                           solver_options={"eps": 1e-5, "max_iters": 200000})
         assert abs(a.cost - b.cost) <= 1e-4 * abs(a.cost)
         np.testing.assert_allclose(a.coefficients, b.coefficients, atol=2e-2)
 
