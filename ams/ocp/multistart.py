@@ -29,8 +29,8 @@ from .solver import solver_for
 WARM_MAX_ITER = 150
 
 
-#: The solver switch of :func:`solve` and :func:`solve_starts`: "ipopt" (the
-#: reference, :mod:`ams.ocp.solver`), "fatrop" (:mod:`ams.ocp.fatrop`; a failed
+#: The solver switch of ``solve`` and ``solve_starts``: "ipopt" (the
+#: reference, ``ams.ocp.solver``), "fatrop" (``ams.ocp.fatrop``; a failed
 #: solve is a failed start) or "fatrop+ipopt" (fatrop, and IPOPT from the same start
 #: where fatrop fails).
 SOLVERS = ("ipopt", "fatrop", "fatrop+ipopt")
@@ -115,7 +115,7 @@ def solve_starts(config: OcpConfig, setup: Setup | None = None, compile: bool = 
     solved on its own, in this process: one solution per start (its ``starts`` lists
     that start only), None where IPOPT failed. For callers that follow each start
     further, e.g. up a ladder of spring amplitudes (:mod:`ams.adaptive.envelope`).
-    ``solver``: one of :data:`SOLVERS`."""
+    ``solver``: one of ``SOLVERS``."""
     check_instance("config", config, OcpConfig)
     check_choice("solver", solver, SOLVERS)
     lo, hi = design_bounds(config)
@@ -151,7 +151,7 @@ def solve(config: OcpConfig, setup: Setup | None = None, n_jobs: int = 1,
     iterations (a guess that needs more is a poor one: callers such as the sweep fall
     back to the multistart, which is then faster). ``n_jobs`` > 1 runs the
     starts in that many processes (this one and ``n_jobs - 1`` workers). ``solver``:
-    one of :data:`SOLVERS` (IPOPT by default, the reference). Raises
+    one of ``SOLVERS`` (IPOPT by default, the reference). Raises
     :class:`~ams.ocp.problem.OcpSolveError` (with the statuses) if no start succeeds.
     """
     n_jobs, warm_max_iter = (check_integer(name, value, low=1, high=10**6) for name, value in

@@ -159,7 +159,7 @@ def _cached_run(key: str, wanted, optimiser, start, evals, seconds,
 
 def design(recompute: bool = False) -> ComponentDesignRun:
     """The paper's design (Figure 10): NOMAD from the smart start, 10 sin(2 theta) N m,
-    with the magnet budget, :data:`MAIN_EVALS` evaluations."""
+    with the magnet budget, ``MAIN_EVALS`` evaluations."""
     return _cached_run("design_main", sine_space()[1], "NOMAD", "smart", MAIN_EVALS,
                        MAIN_SECONDS, recompute)
 
@@ -181,7 +181,7 @@ def plateau(run: ComponentDesignRun, share: float = PLATEAU_SHARE) -> float:
 
 
 def comparison(recompute: bool = False) -> list[ComponentDesignRun]:
-    """NOMAD and SciPy Powell from each start, equal budgets (:data:`CMP_EVALS`)."""
+    """NOMAD and SciPy Powell from each start, equal budgets (``CMP_EVALS``)."""
     w = sine_space()[1]
     return [_cached_run(f"design_cmp_{o.split()[0].lower()}_{s}", w, o, s, CMP_EVALS,
                         CMP_SECONDS, recompute)

@@ -99,7 +99,7 @@ class Evaluator:
 @dataclass
 class Calibration:
     """The calibration (SI units: each statement in its unit, each parameter in that of
-    :data:`ams.rig.uncertain.PARAMETERS`): statement ``keys`` (all), which were fitted
+    ``ams.rig.uncertain.PARAMETERS``): statement ``keys`` (all), which were fitted
     (``calibrated``, bool per key), paper values and tolerances per key; parameter
     ``names``, which were fitted (``fitted_mask``), nominal and fitted values and
     bounds; statements at nominal and at the fit; the Jacobians (keys x parameters, per

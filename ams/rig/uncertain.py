@@ -3,8 +3,8 @@ OCP, each a parameter with a physical range and the source of that range, and th
 statements of Sec. 5.2-5.3 computed from the four cases of Table 5 run on a rig with
 those parameters.
 
-The parameters (:data:`PARAMETERS`; the nominal values are those of the uncalibrated
-rig, :data:`~ams.rig.plant.ALL_MISMATCHES` with the 25 Hz speed loop at which the benchmark
+The parameters (``PARAMETERS``; the nominal values are those of the uncalibrated
+rig, ``ams.rig.plant.ALL_MISMATCHES`` with the 25 Hz speed loop at which the benchmark
 saturates, :data:`~ams.rig.run.DEFAULT_BANDWIDTH`):
 
 * ``bandwidth`` -- speed-loop crossover (Hz). The paper gives none. A drive sampling at
@@ -81,7 +81,7 @@ HIGH = np.array([p.high for p in PARAMETERS])
 
 
 def check_parameters(values: object) -> np.ndarray:
-    """``values`` (one per :data:`PARAMETERS`, in their SI units) as an array,
+    """``values`` (one per ``PARAMETERS``, in their SI units) as an array,
     ``ValueError`` naming the first outside its physical range."""
     x = check_vector("rig parameters", values, size=len(PARAMETERS))
     for p, v in zip(PARAMETERS, x, strict=True):
@@ -92,7 +92,7 @@ def check_parameters(values: object) -> np.ndarray:
 
 
 def rig_settings(values: np.ndarray) -> RigSettings:
-    """The rig of parameters ``values`` (SI units of :data:`PARAMETERS`, checked by
+    """The rig of parameters ``values`` (SI units of ``PARAMETERS``, checked by
     :func:`check_parameters`)."""
     v = dict(zip(NAMES, np.asarray(values, dtype=float).tolist(), strict=True))
     m = replace(ALL_MISMATCHES, coulomb_torque=v["coulomb_motor"],
