@@ -334,10 +334,27 @@ def page_sources(page: Path, root: Path) -> list[str]:
     return texts
 
 
+_REFRESH = re.compile(r'<meta\s+http-equiv="refresh"\s+content="\d+;\s*url=([^"]+)"', re.I)
+
+
+def redirect_target(page: Path) -> str | None:
+    """The page a pure redirect page (a meta refresh, e.g. the book's ``index.html``)
+    sends the reader to, else None."""
+    text = page.read_text(errors="replace")
+    match = _REFRESH.search(text)
+    return match.group(1) if match and len(text) < 2000 else None
+
+
 def check_page(browser: Browser, page: Path, root: Path, shots: Path,
                ids: dict[Path, set[str]], full_page: bool = False) -> list[str]:
     """Load one page, wait for MathJax, run the checks, take the screenshot of its top
-    (and, with ``full_page``, of the whole page at half scale)."""
+    (and, with ``full_page``, of the whole page at half scale). A redirect page is checked
+    for its target only (the target is a page of its own; loading the redirect would race
+    the browser's navigation)."""
+    target_url = redirect_target(page)
+    if target_url is not None:
+        goal = page.parent / urllib.parse.urlsplit(target_url).path
+        return [] if goal.is_file() else [f"redirects to a missing page: {target_url}"]
     target = browser.call("Target.createTarget", url="about:blank")["targetId"]
     session = browser.call("Target.attachToTarget", targetId=target, flatten=True)["sessionId"]
     for domain in ("Page", "Runtime", "Log"):

@@ -223,3 +223,19 @@ def test_the_design_report_of_the_shipped_press_passes(tmp_path):
         assert table.count("<tr>") == result.rpm.size + 1  # header + one row per point
     assert "none_rms_Nm" not in text and "RMS, no spring (N m)" in text
     assert cp.main([str(paths["html"]), "--shots", str(tmp_path / "s")]) == 0
+
+
+def test_a_redirect_page_is_checked_for_its_target(tmp_path):
+    """The book's index.html only redirects (a meta refresh): loading it races the
+    browser's navigation (a CI run once found "no content column" there); it is checked
+    for a target that exists, without a browser."""
+    (tmp_path / "intro.html").write_text(page("<p>text</p>"))
+    good = tmp_path / "index.html"
+    good.write_text('<meta http-equiv="Refresh" content="0; url=intro.html" />')
+    bad = tmp_path / "old.html"
+    bad.write_text('<meta http-equiv="Refresh" content="0; url=gone.html" />')
+    assert cp.redirect_target(good) == "intro.html"
+    assert cp.redirect_target(tmp_path / "intro.html") is None
+    assert cp.check_page(None, good, tmp_path, tmp_path, {}) == []
+    assert cp.check_page(None, bad, tmp_path, tmp_path, {}) == [
+        "redirects to a missing page: gone.html"]
