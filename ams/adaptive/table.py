@@ -96,7 +96,7 @@ class SweepTable:
 
     def subset(self, mask: np.ndarray) -> SweepTable:
         """The rows selected by a boolean mask or an index array (e.g.
-        ``table.subset(table.spring == "adaptive")``); indices in ``warm_source`` and
+        a boolean mask over the rows, e.g. of one spring kind); indices in ``warm_source`` and
         ``guard_source`` still refer to the full table."""
         return SweepTable(**{f.name: getattr(self, f.name)[mask]
                              for f in dataclasses.fields(self)})
