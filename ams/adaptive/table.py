@@ -95,9 +95,9 @@ class SweepTable:
         return len(self.rpm)
 
     def subset(self, mask: np.ndarray) -> SweepTable:
-        """The rows selected by a boolean mask or an index array (e.g.
-        a boolean mask over the rows, e.g. of one spring kind); indices in ``warm_source`` and
-        ``guard_source`` still refer to the full table."""
+        """The rows selected by a boolean mask or an index array (e.g. the rows of one
+        spring kind); indices in ``warm_source`` and ``guard_source`` still refer to the
+        full table."""
         return SweepTable(**{f.name: getattr(self, f.name)[mask]
                              for f in dataclasses.fields(self)})
 
