@@ -19,8 +19,10 @@ Rules:
   ``False``. Not mutated: docstrings and
   strings, type annotations, ``raise`` statements (their messages), and ``__all__``.
   A seeded random sample of ``--n`` mutants of the sub-package's modules is run.
-* Tests: ``-m "not results"`` on the sub-package's fast test files (:data:`TESTS`),
-  stopping at the first failure (``-x``), each mutant with a timeout of 3 x the
+* Tests: ``-m "not results"`` on the sub-package's fast test files (:data:`CONFIG`),
+  stopping at the first failure (``-x``). A baseline run records which test executed which
+  line; a mutant then runs only the tests that executed its statement (all of them for a
+  statement run at import, ``--no-select`` for all always), each mutant with a timeout of 3 x the
   baseline run + 10 s (a timeout counts as killed: the mutant hangs or crawls).
 * A mutant that breaks the import of a test module counts as killed (pytest exit codes 1, 2
   and 4). A failure caused by a committed result (``StaleResult``, or the conftest's "reads
@@ -30,7 +32,9 @@ Rules:
   (survived) without running: no selected test can kill it.
 
 Prints each survivor (file:line, the change, the source line) and the score, killed /
-(killed + survived), and writes the full record to ``.cache/mutate/<pkg>.json``.
+(killed + survived), where a survivor listed as equivalent, with its reason, in
+``tools/mutation/<pkg>.toml`` is left out, and writes the full record to
+``.cache/mutate/<pkg>.json``.
 """
 
 from __future__ import annotations
@@ -50,62 +54,28 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: Test files run against each sub-package's mutants: the sub-package's tests that need
-#: no OCP multistart or FE solve of minutes (those are covered by ``make test``).
-TESTS: dict[str, list[str]] = {
-    "adaptive": ["tests/adaptive/test_pinned_envelope.py", "tests/adaptive/test_pinned_sweep.py",
-                 "tests/adaptive/test_pinned_points.py",
-                 *(f"tests/adaptive/test_sweep.py::{t}" for t in (
-                     "test_grid_and_chains", "test_neighbours", "test_bad_arguments_raise",
-                     "test_cli_bad_flags_name_the_flag", "test_cli_ranges"))],
-    "convex": ["tests/convex/test_pinned_objectives.py",
-               "tests/convex/test_convex_fixed_motion.py", "tests/convex/test_convex_path.py",
-               "tests/convex/test_convex_alternation.py"],
-    "design": ["tests/design/test_pinned_design.py", "tests/design/test_pinned_run.py",
-               "tests/design/test_pinned_cli.py", "tests/design/test_pinned_drivable.py",
-               "tests/design/test_machine_file.py"],
-    "rig": ["tests/rig/test_pinned_ilc.py", "tests/rig/test_pinned_controller.py",
-            "tests/rig/test_pinned_preset.py", "tests/rig/test_pinned_rig_run.py",
-            "tests/rig/test_rig_calibration.py", "tests/rig/test_ilc_status.py",
-            "tests/rig/test_rig_defaults.py",
-            "tests/rig/test_rig_setting.py",
-            *(f"tests/rig/test_rig.py::{t}" for t in (
-                "test_pi_tracks_constant_speed_and_rejects_a_torque_step",
-                "test_encoder_quantisation_and_speed_estimate", "test_saturation_and_anti_windup",
-                "test_energy_balance_and_eq9_measurement",
-                "test_drive_cycle_matches_the_ocp_horizon",
-                "test_bad_input_raises")),
-            *(f"tests/rig/test_rig_experiment.py::{t}" for t in (
-                "test_table5_cases", "test_preset_energy_and_breakeven",
-                "test_preset_manoeuvre_reaches_the_target"))],
-    "fem/design": ["tests/fem/design/test_pinned_space.py", "tests/fem/design/test_pinned_cost.py",
-                   "tests/fem/design/test_pinned_search.py",
-                   "tests/fem/design/test_pinned_femm_regions.py",
-                   "tests/fem/design/test_pinned_features.py",
-                   "tests/fem/design/test_pinned_profiles.py",
-                   "tests/fem/design/test_fem_design_materials.py",
-                   "tests/fem/design/test_fem_design_femm.py",
-                   "tests/fem/design/test_fem_design_profiles.py",
-                   "tests/fem/design/test_failed_evaluations.py",
-                   "tests/fem/design/test_fem_design.py"],  # its FE end-to-end test: 4 s
-    # springs: all but test_unit_energy_is_integral_of_torque (13 s of quadrature)
-    "springs": ["tests/springs/test_fourier.py",
-                *(f"tests/springs/test_springs.py::{t}" for t in (
-                "test_sum_of_sines_identity", "test_eq4_closed_form",
-                "test_eq4_inverse_round_trip",
-                "test_minimal_setting_cancels_only_with_npp_in_eq4",
-                "test_fourier_spring_energy_is_integral_of_torque",
-                "test_polar_fourier_series_is_the_sum_of_its_units",
-                "test_barrier_and_equilibria", "test_prototype_min_and_max_settings",
-                "test_prototype_reachable_and_inverse",
-                "test_preset_energy_prototype", "test_rotor_inertia_scaling_law",
-                "test_models_evaluate_on_casadi_symbols", "test_bad_amplitude",
-                "test_bad_order", "test_bad_inverse_reading_and_kinds"))],
-    "drivetrain": ["tests/drivetrain/test_pinned_inertia.py", "tests/drivetrain/test_linkage.py",
-                   "tests/drivetrain/test_drivetrain.py", "tests/drivetrain/test_sim.py",
-                   "tests/drivetrain/test_pinned_targets.py",
-                   "tests/drivetrain/test_pinned_guards.py"],
-}
+#: One file per sub-package (``fem/design`` -> ``fem_design.toml``): ``tests``, the test files
+#: (or node ids) run against its mutants -- its tests that need no OCP multistart or FE solve
+#: of minutes (those are covered by ``make test``) -- and ``[[equivalent]]`` tables of the
+#: survivors no test can tell from the original: ``file``, ``source`` (the stripped source
+#: line), ``what`` (the change as printed) and ``why``. Matched by source text, so an entry
+#: survives edits elsewhere in the file.
+CONFIG = ROOT / "tools" / "mutation"
+
+
+def config(pkg: str) -> dict:
+    """The sub-package's mutation settings (empty if it has none)."""
+    import tomllib
+
+    path = CONFIG / f"{pkg.replace('/', '_')}.toml"
+    return tomllib.loads(path.read_text()) if path.exists() else {}
+
+
+def equivalents(pkg: str) -> dict[tuple[str, str, str], str]:
+    """(file, stripped source line, change) -> the reason the mutant is equivalent."""
+    return {(e["file"], e["source"], e["what"]): e["why"]
+            for e in config(pkg).get("equivalent", [])}
+
 
 #: Third-party modules the parent imports once (the children inherit them by fork).
 PRELOAD = ("numpy", "scipy.optimize", "scipy.signal", "scipy.sparse.linalg", "casadi", "cvxpy",
@@ -291,15 +261,32 @@ class _Recorder:
             self.stale = True
 
 
-def _trace_lines(files: set[str], hits: set[tuple[str, int]]):
+#: Where a line executed outside any test (module import during collection) is filed.
+COLLECT = "<collect>"
+
+
+class _Current:
+    """pytest plugin (in the baseline child): the node id of the test running now."""
+
+    def __init__(self) -> None:
+        self.test = COLLECT
+
+    def pytest_runtest_protocol(self, item, nextitem):
+        self.test = item.nodeid
+
+    def pytest_runtest_logfinish(self, nodeid, location):
+        self.test = COLLECT
+
+
+def _trace_lines(files: set[str], hits: dict[tuple[str, int], set[str]], current: _Current):
     def local(frame, event, arg):
         if event == "line":
-            hits.add((frame.f_code.co_filename, frame.f_lineno))
+            hits.setdefault((frame.f_code.co_filename, frame.f_lineno), set()).add(current.test)
         return local
 
     def tracer(frame, event, arg):
         if frame.f_code.co_filename in files:
-            hits.add((frame.f_code.co_filename, frame.f_lineno))
+            hits.setdefault((frame.f_code.co_filename, frame.f_lineno), set()).add(current.test)
             return local
         return None
     return tracer
@@ -319,20 +306,24 @@ def _child(tree: Path, tests: list[str], log: Path, trace: Path | None, files: l
     import pytest
 
     rec = _Recorder()
+    plugins: list[object] = [rec]
     args = [*tests, "-m", "not results", "-x", "-q", "-p", "no:cacheprovider", "-p", "no:xdist",
             "-W", "ignore"]
     if trace is not None:
-        hits: set[tuple[str, int]] = set()
-        sys.settrace(_trace_lines({str(tree / f) for f in files}, hits))
+        hits: dict[tuple[str, int], set[str]] = {}
+        current = _Current()
+        plugins.append(current)
+        tracer = _trace_lines({str(tree / f) for f in files}, hits, current)
+        sys.settrace(tracer)
         import threading
-        threading.settrace(_trace_lines({str(tree / f) for f in files}, hits))
+        threading.settrace(tracer)
     else:
         sys.dont_write_bytecode = True
-    code = pytest.main(args, plugins=[rec])
+    code = pytest.main(args, plugins=plugins)
     if trace is not None:
         sys.settrace(None)
-        trace.write_text(json.dumps(sorted([str(Path(f).relative_to(tree)), n]
-                                           for f, n in hits)))
+        trace.write_text(json.dumps(sorted([str(Path(f).relative_to(tree)), n, sorted(t)]
+                                           for (f, n), t in hits.items())))
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(77 if rec.stale else 0 if code == 0 else 1 if code in (1, 2, 4) else 3)
@@ -375,16 +366,20 @@ def _copy_tree(dest: Path) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("pkg", help=f"sub-package of ams, one of {sorted(TESTS)}")
+    ap.add_argument("pkg", help="sub-package of ams, e.g. rig or fem/design (settings in "
+                    "tools/mutation/<pkg>.toml)")
     ap.add_argument("--n", type=int, default=100, help="mutants sampled (default 100)")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--tests", nargs="*", help="test files (default: TESTS[pkg])")
+    ap.add_argument("--tests", nargs="*", help="test files (default: the tests of "
+                    "tools/mutation/<pkg>.toml)")
     ap.add_argument("--record", help="where to write the record (default "
                     ".cache/mutate/<pkg>.json)")
+    ap.add_argument("--no-select", action="store_true", help="run every test file on each "
+                    "mutant (default: only the tests whose run executed the mutated statement)")
     ap.add_argument("--rerun", help="a record of an earlier run: run its survivors again "
                     "(after new tests), keep its kills")
     args = ap.parse_args(argv)
-    tests = args.tests or TESTS.get(args.pkg)
+    tests = args.tests or config(args.pkg).get("tests")
     if not tests:
         ap.error(f"no test files for {args.pkg!r}: give --tests")
     if not modules(args.pkg):
@@ -405,7 +400,7 @@ def main(argv: list[str] | None = None) -> int:
         old = json.loads(Path(args.rerun).read_text())
         sample = [Mutant(**{**m, "stmt_lines": tuple(m["stmt_lines"])}) for m in old["mutants"]]
         for m in sample:
-            if m.status not in ("survived", "stale", "uncovered"):
+            if m.status not in ("survived", "stale", "uncovered", "equivalent"):
                 m.status = "kept:" + m.status
     out_dir = ROOT / ".cache" / "mutate"
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -421,7 +416,7 @@ def main(argv: list[str] | None = None) -> int:
             print(log.read_text()[-3000:])
             print(f"baseline run of {tests} did not pass ({status}); no mutants run")
             return 2
-        hits = {(f, n) for f, n in json.loads(trace.read_text())}
+        hits = {(f, n): set(t) for f, n, t in json.loads(trace.read_text())}
         timeout = 3 * base + 10
         print(f"ams/{args.pkg}: {len(everything)} mutants, {len(sample)} sampled (seed "
               f"{args.seed}); tests {' '.join(tests)}; baseline {base:.1f} s", flush=True)
@@ -432,13 +427,16 @@ def main(argv: list[str] | None = None) -> int:
             elif not any((m.file, n) in hits for n in range(lo, hi + 1)):
                 m.status = "uncovered"
             else:
+                # only the tests that ran the mutated statement (all, for a line run at import)
+                ran = set().union(*(hits.get((m.file, n), set()) for n in range(lo, hi + 1)))
+                chosen = tests if COLLECT in ran or args.no_select else sorted(ran)
                 target = tree / m.file
                 original = target.read_text()
                 for pyc in (target.parent / "__pycache__").glob(target.stem + ".*.pyc"):
                     pyc.unlink()
                 target.write_text(mutated_source(m))
                 try:
-                    m.status, m.seconds = _run(tree, tests, log, timeout)
+                    m.status, m.seconds = _run(tree, chosen, log, timeout)
                 finally:
                     target.write_text(original)
                 if m.status.startswith("error"):
@@ -446,17 +444,29 @@ def main(argv: list[str] | None = None) -> int:
             print(f"[{k:3d}/{len(sample)}] {m.status:9s} {m.seconds:5.1f} s  {m.file}:{m.line} "
                   f"{m.what}", flush=True)
     killed = sum(m.status in ("killed", "timeout") for m in sample)
-    survivors = [m for m in sample if m.status in ("survived", "stale", "uncovered")]
-    errors = [m for m in sample if m.status.startswith("error")]
     src = {f: (ROOT / f).read_text().splitlines() for f in files}
+    known = equivalents(args.pkg)
+    for m in sample:
+        why = known.get((m.file, src[m.file][m.line - 1].strip(), m.what))
+        if why is not None and m.status in ("survived", "stale", "uncovered"):
+            m.status = "equivalent"
+    survivors = [m for m in sample if m.status in ("survived", "stale", "uncovered")]
+    equal = [m for m in sample if m.status == "equivalent"]
+    errors = [m for m in sample if m.status.startswith("error")]
+    print(f"\nEquivalent ({len(equal)}, reasons in tools/mutation/):")
+    for m in equal:
+        print(f"  {m.file}:{m.line}: {m.what}:  "
+              f"{known[(m.file, src[m.file][m.line - 1].strip(), m.what)]}")
     print(f"\nSurvivors ({len(survivors)}):")
     for m in survivors:
         print(f"  {m.status:9s} {m.file}:{m.line}: {m.what}:  {src[m.file][m.line - 1].strip()}")
     score = killed / max(1, killed + len(survivors))
-    print(f"\nams/{args.pkg}: {killed} killed, {len(survivors)} survived, {len(errors)} errors "
-          f"of {len(sample)}: score {100 * score:.1f} % (equivalent mutants not yet removed)")
+    raw = killed / max(1, killed + len(survivors) + len(equal))
+    print(f"\nams/{args.pkg}: {killed} killed, {len(survivors)} survived, {len(equal)} "
+          f"equivalent, {len(errors)} errors of {len(sample)}: score {100 * score:.1f} % of "
+          f"non-equivalent mutants ({100 * raw:.1f} % of all)")
     record = {"pkg": args.pkg, "seed": args.seed, "tests": tests, "total": len(everything),
-              "score": score, "mutants": [asdict(m) for m in sample]}
+              "score": score, "raw_score": raw, "mutants": [asdict(m) for m in sample]}
     dest = Path(args.record) if args.record else out_dir / f"{args.pkg.replace('/', '_')}.json"
     dest.write_text(json.dumps(record, indent=1))
     return 0
