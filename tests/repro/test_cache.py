@@ -168,15 +168,51 @@ def _copy_repository(tmp_path):
 RUNTIME_ONLY = frozenset({"ams.ocp.resimulation"})
 
 
+#: Imports the heavy third-party libraries once, then imports each module given in a fork
+#: of itself and prints, as JSON, the ``ams`` modules each import loaded.
+LOADER = """
+import json, os, sys
+for lib in ("numpy", "scipy.optimize", "scipy.sparse.linalg", "scipy.signal", "casadi",
+            "cvxpy", "matplotlib.pyplot", "joblib", "tqdm", "skfem"):
+    try:
+        __import__(lib)
+    except ImportError:
+        pass
+assert not any(m == "ams" or m.startswith("ams.") for m in sys.modules)
+out = {}
+for module in sys.argv[1:]:
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.close(r)
+        __import__(module)
+        names = [m for m in sys.modules if m == "ams" or m.startswith("ams.")]
+        os.write(w, json.dumps(names).encode())
+        os._exit(0)
+    os.close(w)
+    with os.fdopen(r, "rb") as f:
+        data = f.read()
+    assert os.waitpid(pid, 0)[1] == 0, module
+    out[module] = json.loads(data)
+print(json.dumps(out))
+"""
+
+
 @functools.cache
+def _loaded_by_all() -> dict[str, frozenset[str]]:
+    """``{results module: the ams modules Python loads importing it}``, each import in a
+    fresh fork of one interpreter that has loaded only third-party libraries."""
+    modules = result_modules()
+    out = subprocess.run([sys.executable, "-c", LOADER, *modules], check=True,
+                         capture_output=True, text=True, cwd=ROOT,
+                         env={**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"})
+    return {m: frozenset(names) for m, names in json.loads(out.stdout).items()}
+
+
 def _loaded_ams_modules(module: str) -> frozenset[str]:
     """The ``ams`` modules Python actually loads when importing ``module`` (less
     :data:`RUNTIME_ONLY`, unless the scan finds them by name)."""
-    code = (f"import sys, {module}; "
-            "print('\\n'.join(m for m in sys.modules if m == 'ams' or m.startswith('ams.')))")
-    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
-                         text=True, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)})
-    loaded = frozenset(out.stdout.split()) - dependencies.EXCLUDED
+    loaded = _loaded_by_all()[module] - dependencies.EXCLUDED
     named = {n for n in RUNTIME_ONLY
              if f"ams/{n.replace('.', '/')[4:]}.py" in dependencies.dependencies([module])}
     return loaded - (RUNTIME_ONLY - named)
@@ -199,43 +235,40 @@ def test_key_covers_every_module_python_loads(module):
 
 def test_every_edit_of_code_or_data_changes_the_key(tmp_path):
     """Edit each module's code (one statement) and each data file in a copy of the
-    repository, one at a time: the key of every result that depends on it changes (and a
-    copy gives the same key)."""
+    repository, one at a time: the key of a result that depends on it changes in that
+    file's entry alone (and a copy gives the same keys). With every module Python loads
+    in every key (the check below), that entry moves every key that covers the file."""
     package, data = _copy_repository(tmp_path)
     modules = result_modules()
-
-    def keys() -> dict[str, str]:
-        return {m: json.dumps(dependencies.dependencies([m], package, data), sort_keys=True)
-                for m in modules}
-
-    original = keys()
-    assert original == {m: json.dumps(dependencies.dependencies([m]), sort_keys=True)
-                        for m in modules}
-    loaded = {m: {_label(x) for x in _loaded_ams_modules(m)} for m in modules}
+    original = {m: dependencies.dependencies([m], package, data) for m in modules}
+    assert original == {m: dependencies.dependencies([m]) for m in modules}
+    for m in modules:  # what Python loads is in the key
+        loaded = {_label(x) for x in _loaded_ams_modules(m)}
+        assert loaded <= set(original[m]), f"left out of {m}'s key: {loaded - set(original[m])}"
     files = sorted(p for p in package.rglob("*.py")) + dependencies.data_files(data)
-    changed_any = set()
     for path in files:
         label = (f"ams/{path.relative_to(package).as_posix()}" if path.suffix == ".py"
                  else f"data/{path.relative_to(data).as_posix()}")
+        users = [m for m in modules if label in original[m]]
+        # every data file is in some key; a module in none is no result's dependency
+        assert users or path.suffix == ".py", f"{label} is in no result's key"
+        if not users:
+            continue
+        m = min(users, key=lambda u: len(original[u]))  # the cheapest key to recompute
         text = path.read_bytes()
         path.write_bytes(text + (b"\n_EDITED = 1\n" if path.suffix == ".py" else b"\n# edited\n"))
         try:
-            now = keys()
+            now = dependencies.dependencies([m], package, data)
         finally:
             path.write_bytes(text)
-        for m in modules:
-            if label in loaded[m]:
-                assert now[m] != original[m], f"editing {label} leaves {m}'s key unchanged"
-            if now[m] != original[m]:
-                changed_any.add(label)
-    # every data file changes some key; the material data change the FE results' keys
-    assert {f"data/{p.relative_to(data).as_posix()}" for p in dependencies.data_files(data)} \
-        <= changed_any
-    fem = json.loads(original["ams.results.fem.verification"])
+        assert now.keys() == original[m].keys(), f"editing {label} changes {m}'s file set"
+        moved = {k for k in now if now[k] != original[m][k]}
+        assert moved == {label}, f"editing {label} moves {m}'s key in {sorted(moved)}"
+    # the material data are in the FE results' keys
     assert {"data/materials/m19_bh.csv", "data/materials/ndfeb_42h.toml",
-            "data/params/setup.toml"} <= set(fem)
+            "data/params/setup.toml"} <= set(original["ams.results.fem.verification"])
     # not everything: an FE module is no dependency of the OCP results
-    assert "ams/fem/mesh.py" not in json.loads(original["ams.results.fixed_spring"])
+    assert "ams/fem/mesh.py" not in original["ams.results.fixed_spring"]
 
 
 def test_every_data_file_is_named_by_a_module():
