@@ -299,7 +299,8 @@ def _orphans_after_kill(tmp_path, arm: bool) -> list[int]:
     assert len(pids) == 2, "the workers did not start"
     parent.send_signal(signal.SIGKILL)
     parent.wait()
-    deadline = time.monotonic() + 10
+    # armed workers must be gone within 10 s; the unarmed control is shown alive after 2 s
+    deadline = time.monotonic() + (10 if arm else 2)
     while any(map(_alive, pids)) and time.monotonic() < deadline:
         time.sleep(0.1)
     alive = [p for p in pids if _alive(p)]

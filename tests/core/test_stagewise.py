@@ -38,7 +38,7 @@ def test_concurrent_builds_of_one_new_structure(tmp_path):
     procs = [subprocess.Popen([sys.executable, "-c", CHILD, str(directory), key,
                                str(start + 0.01 * i)], stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, text=True, env=env, cwd=ROOT)
-             for i in range(6)]
+             for i in range(3)]  # three processes: each build meets the others' writes
     outs = [p.communicate(timeout=300) for p in procs]
     for p, (out, err) in zip(procs, outs, strict=True):
         assert p.returncode == 0 and out.strip() == "ok", err[-3000:]

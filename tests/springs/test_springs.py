@@ -79,11 +79,15 @@ def test_minimal_setting_cancels_only_with_npp_in_eq4():
     assert np.sqrt(2 * 100 * (1 + np.cos(np.pi / 2))) > 14
 
 
+#: 400-point Gauss-Legendre rule on [-1, 1] (its eigenvalue solve costs ~0.1 s: made once).
+GAUSS_400 = np.polynomial.legendre.leggauss(400)
+
+
 @settings(max_examples=100, deadline=None)
 @given(amp=amps, n=orders, phi=angles, a=angles, b=angles)
 def test_unit_energy_is_integral_of_torque(amp, n, phi, a, b):
     """U(a) - U(b) = int_a^b T dtheta (T = -dU/dtheta)."""
-    nodes, weights = np.polynomial.legendre.leggauss(400)  # exact here to round-off
+    nodes, weights = GAUSS_400  # exact here to round-off
     t = 0.5 * (b - a) * nodes + 0.5 * (a + b)
     work = 0.5 * (b - a) * np.sum(weights * sine_unit_torque(t, amp, n, phi))
     du = sine_unit_energy(a, amp, n, phi) - sine_unit_energy(b, amp, n, phi)
