@@ -17,64 +17,22 @@ import warnings
 
 import numpy as np
 import pytest
+from tiny_machine import machine_text, write_machine
 
 from ams.__main__ import main
 from ams.core import files, limits
 from ams.core import loads as mech
 from ams.core.params import ROOT
-from ams.design import examples as mex
 from ams.design.machine import MachineFileError, load_machine
 from ams.fem import materials
 from ams.ocp import OcpConfig
 from ams.springs.kinds import AdaptiveSpring, NoSpring, SineSpring
 
-MACHINE = """
-[machine]
-name = "tiny"
-description = "a light periodic load"
-
-[mechanism]
-kind = "table"
-table = "tiny.csv"
-harmonics = 4
-
-[drive]
-inertia = 5.0e-3
-viscous = 0.005
-coulomb = 0.02
-coulomb_speed = 0.5
-
-[motor]
-peak_torque = 28.7
-nominal_torque = 9.55
-torque_constant = 1.19
-resistance = 0.94
-inertia = 2.78e-3
-
-[envelope]
-rpm = [60.0]
-theta_init = [0.0]
-revolutions = 1.0
-tolerance = 0.1
-sample_time = 0.01
-torque_limit = 5.0
-
-[spring]
-order = 2
-sine = true
-adaptive = true
-unit_amplitude = 0.2
-"""
+MACHINE = machine_text()
 
 
 def _machine(tmp_path, text: str = MACHINE, torque=None):
-    th = mech.grid(32)
-    mex.write_table(tmp_path / "tiny.csv", {
-        "angle": th, "inertia": 0.005 * (1 + 0.5 * np.cos(2 * th)),
-        "torque": 0.05 * np.sin(th) if torque is None else torque, "damping": np.zeros(32)})
-    path = tmp_path / "tiny.toml"
-    path.write_text(text)
-    return path
+    return write_machine(tmp_path, text, torque)
 
 
 # ------------------------------------------------------------------ files

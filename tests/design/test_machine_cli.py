@@ -4,61 +4,17 @@ be driven gives a non-zero exit naming the point and the binding limit."""
 
 import json
 
-import numpy as np
 import pytest
+from tiny_machine import machine_text, write_machine
 
 from ams.__main__ import main
-from ams.core import loads as mech
-from ams.design import examples as mex
-
-TINY = """
-[machine]
-name = "tiny"
-description = "a light periodic load"
-
-[mechanism]
-kind = "table"
-table = "tiny.csv"
-harmonics = 4
-
-[drive]
-inertia = 5.0e-3
-viscous = 0.005
-coulomb = 0.02
-coulomb_speed = 0.5
-
-[motor]
-peak_torque = 28.7
-nominal_torque = 9.55
-torque_constant = 1.19
-resistance = 0.94
-inertia = 2.78e-3
-
-[envelope]
-rpm = RPMS
-theta_init = [0.0, 3.0]
-revolutions = 1.0
-tolerance = 0.1
-sample_time = SAMPLE
-torque_limit = LIMIT
-
-[spring]
-order = 2
-sine = true
-adaptive = true
-unit_amplitude = "size"
-size_candidates = [0.1, 0.2]
-"""
 
 
 def _machine(tmp_path, rpms="[60.0]", limit="5.0", sample="0.01"):
-    th = mech.grid(32)
-    mex.write_table(tmp_path / "tiny.csv", {
-        "angle": th, "inertia": 0.005 * (1 + 0.5 * np.cos(2 * th)),
-        "torque": 0.05 * np.sin(th), "damping": np.zeros(32)})
-    path = tmp_path / "tiny.toml"
-    path.write_text(TINY.replace("RPMS", rpms).replace("LIMIT", limit).replace("SAMPLE", sample))
-    return path
+    text = machine_text(rpm=rpms, theta_init="[0.0, 3.0]", sample_time=sample,
+                        torque_limit=limit,
+                        amplitude='unit_amplitude = "size"\nsize_candidates = [0.1, 0.2]')
+    return write_machine(tmp_path, text)
 
 
 @pytest.mark.results  # reads the FE unit design if it is committed
