@@ -202,24 +202,29 @@ def modules(pkg: str) -> list[Path]:
     return sorted(p for p in base.glob("*.py") if p.name != "__init__.py")
 
 
-def mutants(pkg: str) -> list[Mutant]:
+def file_mutants(path: Path) -> list[Mutant]:
+    """Every mutant of one module (``path`` absolute; ``Mutant.file`` relative to the
+    repository when it lies inside it)."""
+    tree = ast.parse(path.read_text())
+    docstrings = {id(n.body[0].value) for n in ast.walk(tree)
+                  if isinstance(n, ast.Module | ast.ClassDef | ast.FunctionDef
+                                | ast.AsyncFunctionDef)
+                  and n.body and isinstance(n.body[0], ast.Expr)
+                  and isinstance(n.body[0].value, ast.Constant)}
+    skip = _skipped_nodes(tree) | docstrings
+    stmts = _stmt_of(tree)
+    name = str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path)
     out = []
-    for path in modules(pkg):
-        tree = ast.parse(path.read_text())
-        docstrings = {id(n.body[0].value) for n in ast.walk(tree)
-                      if isinstance(n, ast.Module | ast.ClassDef | ast.FunctionDef
-                                    | ast.AsyncFunctionDef)
-                      and n.body and isinstance(n.body[0], ast.Expr)
-                      and isinstance(n.body[0].value, ast.Constant)}
-        skip = _skipped_nodes(tree) | docstrings
-        stmts = _stmt_of(tree)
-        for i, node in enumerate(ast.walk(tree)):
-            what = None if id(node) in skip else _describe(node)
-            if what is None:
-                continue
-            stmt = stmts[id(node)]
-            out.append(Mutant(str(path.relative_to(ROOT)), i, node.lineno, _header(stmt), what))
+    for i, node in enumerate(ast.walk(tree)):
+        what = None if id(node) in skip else _describe(node)
+        if what is not None:
+            out.append(Mutant(name, i, node.lineno, _header(stmts[id(node)]), what))
     return out
+
+
+def mutants(pkg: str) -> list[Mutant]:
+    """Every mutant of the sub-package's modules."""
+    return [m for path in modules(pkg) for m in file_mutants(path)]
 
 
 def mutated_source(m: Mutant) -> str:

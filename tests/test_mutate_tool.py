@@ -1,0 +1,79 @@
+"""The mutation tool of ``make mutate`` (tools/mutate.py): which mutants it makes of a
+module, that a mutant changes exactly one node, and its per-sub-package settings."""
+
+import ast
+import sys
+
+import pytest
+
+from ams.core.params import ROOT
+
+sys.path.insert(0, str(ROOT / "tools"))
+import mutate  # noqa: E402
+
+SOURCE = '''"""A module docstring: not mutated."""
+
+__all__ = ["f"]
+
+
+def f(x: float = 2.0) -> float:
+    """Its docstring: not mutated."""
+    if x < 0 and not x == -1:
+        raise ValueError(f"x = {x} < 0")
+    y = -x * 3 + 1e-9
+    return y ** 2 if True else y // 4 % 5
+'''
+
+
+@pytest.fixture()
+def module(tmp_path):
+    path = tmp_path / "m.py"
+    path.write_text(SOURCE)
+    return path
+
+
+def test_the_mutants_of_a_module(module):
+    got = sorted((m.line, m.what) for m in mutate.file_mutants(module))
+    assert got == sorted([
+        (6, "2.0 -> 4.0"),  # the default argument (its annotation is left alone)
+        (8, "and -> or"), (8, "< -> <="), (8, "0 -> 1"), (8, "drop not"), (8, "== -> !="),
+        (8, "drop unary -"), (8, "1 -> 2"),  # the raise below is not mutated
+        (10, "+ -> -"), (10, "* -> /"), (10, "drop unary -"), (10, "3 -> 4"),  # 1e-9: a tolerance
+        (11, "** -> *"), (11, "2 -> 3"), (11, "True -> False"), (11, "% -> //"),
+        (11, "// -> /"), (11, "4 -> 5"), (11, "5 -> 6")])
+    assert all(m.file == str(module) for m in mutate.file_mutants(module))
+
+
+def test_a_mutant_changes_one_node(module):
+    original = ast.dump(ast.parse(SOURCE))
+    for m in mutate.file_mutants(module):
+        new = mutate.mutated_source(m)
+        assert ast.dump(ast.parse(new)) != original, m.what
+        # the rest of the module is untouched: mutating the same node back is impossible,
+        # but every other line keeps its text
+        lines_old = ast.unparse(ast.parse(SOURCE)).splitlines()
+        lines_new = new.splitlines()
+        assert len(lines_old) == len(lines_new)
+        assert sum(a != b for a, b in zip(lines_old, lines_new, strict=True)) == 1, m.what
+    swapped = [m for m in mutate.file_mutants(module) if m.what == "< -> <="][0]
+    assert "if x <= 0 and (not x == -1):" in mutate.mutated_source(swapped)
+
+
+def test_every_settings_file_names_existing_tests_and_valid_equivalents():
+    for path in sorted(mutate.CONFIG.glob("*.toml")):
+        pkg = path.stem.replace("_", "/") if (ROOT / "ams" / path.stem.replace("_", "/")).is_dir() \
+            else path.stem
+        assert (ROOT / "ams" / pkg).is_dir(), f"{path.name}: no sub-package ams/{pkg}"
+        settings = mutate.config(pkg)
+        assert settings.get("tests"), f"{path.name}: no tests"
+        for test in settings["tests"]:
+            assert (ROOT / test.split("::")[0]).is_file(), f"{path.name}: no test file {test}"
+        sources = {}
+        for e in settings.get("equivalent", []):
+            assert set(e) == {"file", "source", "what", "why"} and e["why"].strip(), e
+            lines = sources.setdefault(e["file"], [
+                ln.strip() for ln in (ROOT / e["file"]).read_text().splitlines()])
+            assert e["source"] in lines, f"{path.name}: {e['file']} has no line {e['source']!r}"
+            kinds = {m.what for m in mutate.file_mutants(ROOT / e["file"])
+                     if lines[m.line - 1] == e["source"]}
+            assert e["what"] in kinds, f"{path.name}: no mutant {e['what']!r} of {e['source']!r}"
