@@ -80,7 +80,8 @@ book: $(STAMP) $(MATHJAX) notebooks
 		echo "book: chapters, code or data changed since the last build; rebuilding all"; \
 		rm -rf book/_build; \
 	fi; \
-	$(VENV)/bin/jupyter-book build book -W -n --keep-going && echo "$$stamp" > $(BOOK_STAMP)
+	AMS_CACHE_LOAD_ONLY=1 $(VENV)/bin/jupyter-book build book -W -n --keep-going \
+		&& echo "$$stamp" > $(BOOK_STAMP)
 	@echo "Book: book/_build/html/index.html"
 
 # Check that the book cannot show a stale number (run by .ci/run after `make book`).

@@ -47,6 +47,7 @@ sphinx:
     autodoc_member_order: bysource
     add_module_names: false
     nb_execution_raise_on_error: true
+    nb_output_stderr: warn        # a chapter that writes to stderr fails the -W build
     nb_merge_streams: true
     nb_render_markdown_format: myst
     html_static_path: ["../.cache/book_static", "_assets"]   # MathJax bundle + fonts; CSS

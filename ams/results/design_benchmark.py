@@ -166,7 +166,8 @@ def table(s: Summary) -> list[dict]:
 
 
 def verdict(s: Summary, evals: int = 100) -> str:
-    """The answer to the paper's claim in one sentence, from the summary."""
+    """The answer to the paper's claim after ``evals`` evaluations, a clause that follows
+    "the smart start" (match differences in percentage points)."""
     adv = s.smart_advantage(evals)
     other = max((m for m in s.methods if m != "NOMAD smart"),
                 key=lambda m: s.median_match(m, evals))
@@ -177,7 +178,7 @@ def verdict(s: Summary, evals: int = 100) -> str:
         head = "wins on the median but not on most seeds"
     else:
         head = "does not win on our solver"
-    return (f"{head}: after {evals} evaluations its median match is {abs(adv):.2f} "
+    return (f"{head}: its median match is {abs(adv):.2f} "
             f"percentage points {'above' if adv >= 0 else 'below'} the best other method's "
             f"({other}), and it has the lowest cost on {wins} of {len(SEEDS)} seeds")
 
