@@ -61,8 +61,11 @@ def test_a_mutant_changes_one_node(module):
 
 def test_every_settings_file_names_existing_tests_and_valid_equivalents():
     for path in sorted(mutate.CONFIG.glob("*.toml")):
-        pkg = path.stem.replace("_", "/") if (ROOT / "ams" / path.stem.replace("_", "/")).is_dir() \
-            else path.stem
+        if path.stem == "top":  # the top-level modules of ams
+            pkg = "."
+        else:
+            pkg = path.stem.replace("_", "/") if (ROOT / "ams" / path.stem.replace("_", "/")) \
+                .is_dir() else path.stem
         assert (ROOT / "ams" / pkg).is_dir(), f"{path.name}: no sub-package ams/{pkg}"
         settings = mutate.config(pkg)
         assert settings.get("tests"), f"{path.name}: no tests"
