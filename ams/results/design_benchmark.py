@@ -171,8 +171,9 @@ def verdict(s: Summary, evals: int = 100) -> str:
     adv = s.smart_advantage(evals)
     other = max((m for m in s.methods if m != "NOMAD smart"),
                 key=lambda m: s.median_match(m, evals))
-    wins = round(len(SEEDS) * s.smart_wins(evals))
-    if adv >= 0 and wins > len(SEEDS) / 2:
+    seeds = s.costs.shape[1]
+    wins = round(seeds * s.smart_wins(evals))
+    if adv >= 0 and wins > seeds / 2:
         head = "wins, as the paper says"
     elif adv >= 0:
         head = "wins on the median but not on most seeds"
@@ -180,7 +181,7 @@ def verdict(s: Summary, evals: int = 100) -> str:
         head = "does not win on our solver"
     return (f"{head}: its median match is {abs(adv):.2f} "
             f"percentage points {'above' if adv >= 0 else 'below'} the best other method's "
-            f"({other}), and it has the lowest cost on {wins} of {len(SEEDS)} seeds")
+            f"({other}), and it has the lowest cost on {wins} of {seeds} seeds")
 
 
 def scorecard_values(recompute: bool = False) -> dict[str, float]:

@@ -119,3 +119,26 @@ def test_summary_medians_spread_and_wins() -> None:
     c[3, :, 3] = 0.0
     assert _summary(c).smart_advantage(4) == pytest.approx(-2.0)
     assert _summary(c).smart_wins(4) == 0.0
+
+
+def test_table_and_verdict_read_the_summary() -> None:
+    c = np.full((5, 3, 300), 0.5)
+    c[0, :, 99:] = [[0.01], [0.02], [0.30]]  # NOMAD smart after 100 evaluations
+    c[3, :, 49:] = [[0.10], [0.10], [0.05]]  # DE after 50
+    s = _summary(c)
+    s = rb.Summary(s.methods, s.costs, s.matches, s.f0, np.array(
+        [[1.0, np.inf, np.inf, 60.0, np.inf], [1.0, np.inf, np.inf, np.inf, np.inf],
+         [np.inf, np.inf, np.inf, 70.0, np.inf]]), s.alphas, s.performance, s.kappas,
+        s.data, s.seconds)
+    rows = {r["method"]: r for r in rb.table(s)}
+    assert list(rows) == list(bench.METHODS)
+    assert rows["NOMAD smart"]["50"] == pytest.approx((50.0, 50.0, 50.0))
+    assert rows["NOMAD smart"]["100"] == pytest.approx((98.0, 70.0, 99.0))
+    assert rows["DE"]["50"] == pytest.approx((90.0, 90.0, 95.0))
+    assert rows["NOMAD smart"]["solved"] == pytest.approx(2 / 3)
+    assert rows["DE"]["solved"] == pytest.approx(2 / 3) and rows["CMA-ES"]["solved"] == 0.0
+    assert rb.verdict(s, 100).startswith("wins, as the paper says: its median match is 8.00 "
+                                         "percentage points above the best other method's (DE)")
+    assert rb.verdict(s, 100).endswith("it has the lowest cost on 2 of 3 seeds")
+    assert rb.verdict(s, 50).startswith("does not win on our solver: its median match is "
+                                        "40.00 percentage points below")
