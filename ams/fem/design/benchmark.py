@@ -31,10 +31,10 @@ from typing import Any
 import numpy as np
 from scipy.optimize import differential_evolution
 
-from ...core.checks import check_integer
+from ...core.checks import check_bool, check_choice, check_integer
 from .cost import DESIGN_MESH, DESIGN_TOL, DesignProblem, random_start, smart_start, symmetric_start
 from .search import Evaluator, SearchResult, run_nomad
-from .space import DesignSpace
+from .space import DesignSpace, InfeasibleDesign
 
 #: The methods of the benchmark, in the order of its tables.
 METHODS = ("NOMAD smart", "NOMAD symmetric", "NOMAD random", "DE", "CMA-ES")
@@ -62,13 +62,21 @@ def _integer(space: DesignSpace) -> np.ndarray:
     return np.array([k == "I" for k in space.kinds()])
 
 
+def _checked(seed: int, max_evals: int, n_jobs: int, log: bool) -> tuple[int, int, int]:
+    """The run settings every method shares, checked before any evaluation."""
+    check_bool("log", log)
+    return (check_integer("seed", seed, low=0, high=2**31 - 2),
+            check_integer("max_evals", max_evals, low=1, high=10**6),
+            check_integer("n_jobs", n_jobs, low=1, high=1024))
+
+
 def run_de(space: DesignSpace, wanted: np.ndarray, seed: int, max_evals: int,
            n_jobs: int = 2, budget: float | None = None, log: bool = True,
            progress: str | None = None) -> SearchResult:
     """Differential evolution (module docstring) until ``max_evals`` distinct candidates;
     ``budget``: the magnet budget (m^3) and ``log`` the evaluation log, as for
     :func:`~ams.fem.design.run_nomad`."""
-    max_evals = check_integer("max_evals", max_evals, low=1, high=10**6)
+    seed, max_evals, n_jobs = _checked(seed, max_evals, n_jobs, log)
     problem = DesignProblem(space, wanted, DESIGN_MESH, DESIGN_TOL, budget)
     lo, hi = space.bounds()
     t0 = time.perf_counter()
@@ -100,13 +108,16 @@ def run_cma(space: DesignSpace, wanted: np.ndarray, x0: np.ndarray, seed: int,
             progress: str | None = None) -> SearchResult:
     """CMA-ES from ``x0`` (module docstring) until ``max_evals`` distinct candidates or
     the strategy's own stop; ``budget`` and ``log`` as for :func:`run_de`."""
-    max_evals = check_integer("max_evals", max_evals, low=1, high=10**6)
+    seed, max_evals, n_jobs = _checked(seed, max_evals, n_jobs, log)
+    problem = DesignProblem(space, wanted, DESIGN_MESH, DESIGN_TOL, budget)
+    reason = space.infeasibility(x0)
+    if reason:
+        raise InfeasibleDesign(f"x0: {reason}")
     try:
         import cma
     except ImportError as exc:  # an optional extra
         raise ImportError('the CMA-ES benchmark needs cma: pip install "ams[benchmark]"') \
             from exc
-    problem = DesignProblem(space, wanted, DESIGN_MESH, DESIGN_TOL, budget)
     lo, hi = space.bounds()
     integer = _integer(space)
     scale = hi - lo
@@ -139,8 +150,7 @@ def run_method(method: str, space: DesignSpace, wanted: np.ndarray, seed: int,
                max_evals: int, n_jobs: int = 2, progress: str | None = None) -> SearchResult:
     """One run of a method of :data:`METHODS` with ``seed`` and the design's magnet budget
     (Eq. 6's), ``max_evals`` distinct candidates at most."""
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    check_choice("method", method, METHODS)
     seed = check_integer("seed", seed, low=0, high=2**31 - 2)
     if method == "DE":
         return run_de(space, wanted, seed, max_evals, n_jobs, progress=progress)

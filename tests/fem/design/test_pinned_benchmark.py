@@ -90,6 +90,20 @@ def test_start_of_each_method() -> None:
         bench.run_method("DE", SPACE, WANTED, -1, 10)
 
 
+@pytest.mark.parametrize(("name", "kwargs"), [
+    ("seed", {"seed": -1}), ("max_evals", {"max_evals": 0}), ("n_jobs", {"n_jobs": 0}),
+    ("log", {"log": "yes"}), ("wanted", {"wanted": [np.nan, 1.0]})])
+def test_bad_settings_are_refused_before_any_evaluation(calls, name, kwargs) -> None:
+    args = {"space": SPACE, "wanted": WANTED, "seed": 0, "max_evals": 5, **kwargs}
+    with pytest.raises(ValueError, match=name):
+        bench.run_de(**args)
+    with pytest.raises(ValueError, match=name):
+        bench.run_cma(x0=dsp.make_vector(SPACE, 1.0, 0.5, 3.0e-3, 0.0), **args)
+    assert not calls
+    with pytest.raises(ValueError, match="x0"):
+        bench.run_cma(SPACE, WANTED, np.zeros(3), 0, 5)
+
+
 def test_padded_best_so_far() -> None:
     np.testing.assert_array_equal(bench.padded(np.array([3.0, 1.0, 2.0]), 5),
                                   [3.0, 1.0, 1.0, 1.0, 1.0])
