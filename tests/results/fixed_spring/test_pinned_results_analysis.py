@@ -15,9 +15,8 @@ from ams.ocp import SpeedBounds
 from ams.ocp.bounds import speed_bounds
 from ams.repro.scorecard import paper_value as P
 from ams.results import fixed_spring as fs
-from ams.results.fixed_spring import CaseSummary
+from ams.results.fixed_spring import CaseSummary, solvers
 from ams.results.fixed_spring import analysis as an
-from ams.results.fixed_spring import solvers
 
 ROWS = {"rms_none": "table3.rms_no_spring", "rms_spring": "table3.rms_spring",
         "peak_none": "table3.max_no_spring", "peak_spring": "table3.max_spring",
