@@ -113,6 +113,16 @@ def test_reach_by_hand():
     assert top == c.names[2]
 
 
+def _reasons_of(module):
+    """``module.off_reasons()``; a failure is reported by its message alone (the source of
+    the function is not printed, so a failure here is never taken for a stale result)."""
+    try:
+        return module.off_reasons()
+    except Exception as exc:  # noqa: BLE001 - any failure fails the test
+        err = f"{type(exc).__name__}: {exc}"
+    pytest.fail(f"off_reasons() raised {err}", pytrace=False)
+
+
 @pytest.fixture
 def fresh_explain():
     """The reasons are memoised per process: start (and leave) with an empty memo."""
@@ -129,7 +139,7 @@ def test_off_reasons(monkeypatch, fresh_explain):
             _ref("experiment.a", 10.0, "abs", 0.5), _ref("experiment.d", 7.0, "abs", 0.5)]
     monkeypatch.setattr(scorecard, "references", lambda: refs)
     monkeypatch.setattr(fresh_explain, "study", lambda: c)
-    out = fresh_explain.off_reasons()
+    out = _reasons_of(fresh_explain)
     assert set(out) == {P + "a", P + "b", P + "c", P + "d", "experiment.a", "experiment.d"}
     assert all(v[1] == "rig-calibration" for v in out.values())
     assert out[P + "a"][0].startswith("within the parameters' reach (4.3 J for 2 needed")
