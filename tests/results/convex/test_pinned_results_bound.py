@@ -58,7 +58,7 @@ def _stand_in_solvers(monkeypatch, size: int = 2):
 
     def solve_bound(cfg, sset, surrogate="tight", beta_lo=None, beta_hi=None):
         calls.bound.append((cfg.points, surrogate, beta_lo))
-        value = 8.0 if surrogate == "free" else (9.5 if beta_lo is not None else 9.0)
+        value = 7.0 if surrogate == "free" else (9.5 if beta_lo is not None else 8.0)
         return SimpleNamespace(bound=value * cfg.points / 500, design=(3.0, 4.0),
                                solve_time=0.25)
 
@@ -73,7 +73,7 @@ def _stand_in_solvers(monkeypatch, size: int = 2):
 
 
 def test_level2_rows_on_stand_in_solves(monkeypatch, fake_cache, held):
-    """Bound 9, same-grid cost 10: gap 10 %; the relaxation's spring re-solved: 11; with
+    """Bound 8, same-grid cost 10: gap 20 %; the relaxation's spring re-solved: 11; with
     no spring set (size 0) no spring is recovered (amplitude and phase 0)."""
     _stand_in_solvers(monkeypatch)
     fake_cache.run = True
@@ -82,8 +82,8 @@ def test_level2_rows_on_stand_in_solves(monkeypatch, fake_cache, held):
     assert [c.inputs["label"] for c in fake_cache.calls] == list(bound.instances())
     r = rows[0]
     assert (r.bound, r.bound_free, r.grid, r.time_domain, r.recovered) == (
-        9.0, 8.0, 10.0, 12.0, 11.0)
-    assert r.gap == pytest.approx(10.0)
+        8.0, 7.0, 10.0, 12.0, 11.0)
+    assert r.gap == pytest.approx(20.0)
     assert (r.amplitude_relaxed, r.phase_relaxed) == (17.0, 0.5)
     assert (r.rms_grid, r.rms_time, r.rpm) == (2.0, 2.1, 600.0)
     assert (r.time_bound, r.time_grid, r.time_time) == (0.25, 1.0, 3.0)
@@ -118,7 +118,7 @@ def test_refinement_and_cost_curve_inputs(monkeypatch, fake_cache, held):
     assert c.recompute is False
     assert c.inputs["points"] == (125, 250, 500, 1000, 2000)
     assert c.inputs["sample_times"] == pytest.approx((1e-3, 5e-4, 2.5e-4, 1.25e-4))
-    assert r.bound == pytest.approx(9.0 * r.points / 500)
+    assert r.bound == pytest.approx(8.0 * r.points / 500)
     assert r.grid == pytest.approx(10.0 * r.points / 500)
     assert r.time_domain == pytest.approx(12.0 * r.sample_time * 2000)
     fake_cache.calls.clear()
