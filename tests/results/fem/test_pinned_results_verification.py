@@ -160,6 +160,7 @@ def test_harmonics_geometries_and_orders(monkeypatch, stand_in, fake_cache):
     h = v.harmonics()
     (call,) = fake_cache.calls
     assert call.recompute is False and call.inputs["mesh"] == v.HARMONIC_MESH
+    assert call.inputs["angles_deg"] == pytest.approx(np.arange(0.0, 180.0, 2.0))
     assert h.angles == pytest.approx(np.radians(np.arange(0.0, 180.0, 2.0)))
     assert h.amplitudes.shape == (5, 11)
     assert h.amplitudes[:, 1] == pytest.approx([1, 2, 3, 4, 5])
@@ -182,9 +183,9 @@ def test_nonlinear_spring_is_unsunk_by_default(monkeypatch):
 
 
 def test_time_nonlinear_on_a_stand_in_solver(monkeypatch, stand_in):
-    """Best of three cold solves (each 1 s on a clock ticking 1 s per call), then the
-    curve and one traced solve."""
-    ticks = iter(range(100))
+    """Best of three cold solves (3, 2 and 1 s on the stand-in clock), then the curve
+    (4 s) and one traced solve."""
+    ticks = iter([0.0, 3.0, 10.0, 12.0, 20.0, 21.0, 30.0, 34.0])
     monkeypatch.setattr(v.time, "perf_counter", lambda: float(next(ticks)))
     solves = []
     monkeypatch.setattr(v.solver, "solve", lambda model, angle: solves.append(angle)
@@ -194,7 +195,7 @@ def test_time_nonlinear_on_a_stand_in_solver(monkeypatch, stand_in):
     out = v.time_nonlinear()
     assert solves == [np.radians(24.0)] * 4
     assert out["cold_seconds"] == 1.0 and out["cold_iterations"] == 5
-    assert out["curve_seconds"] == 1.0 and out["n_dof"] == 100
+    assert out["curve_seconds"] == 4.0 and out["n_dof"] == 100
 
 
 def test_nonlinear_mesh_error(monkeypatch, stand_in, fake_cache):
