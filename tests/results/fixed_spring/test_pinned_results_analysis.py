@@ -85,6 +85,8 @@ def test_table3_fit_at_and_off_the_paper():
     spring 20 % high, peak without spring 4 % low, RMS reduction 4 points high."""
     fit = an.table3_fit(case())
     assert fit == an.Table3Fit(10, 10, 0.0, 0.0, 0.0, 0.0)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fit.n_ok = 0  # type: ignore[misc]
     off = an.table3_fit(case(amplitude=1.1 * P("table3.amplitude"),
                              rms_spring=1.2 * P("table3.rms_spring"),
                              peak_none=0.96 * P("table3.max_no_spring"),
