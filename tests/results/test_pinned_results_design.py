@@ -204,11 +204,13 @@ def test_field_picture_bookkeeping(monkeypatch):
 # --------------------------------------------------------------------- sunk magnets
 def _stand_in_fe(monkeypatch, q0: float, slope: float, thickness: float = 4.5e-3):
     """Stand-in solves: at sinking depth d the unit's torque is sin 2θ + q(d) sin 4θ
-    (N m/m), q = q0 + slope d; on the 3x finer mesh 2 % more."""
+    + 0.05 sin 3θ (N m/m; the odd order tells a turn by +pi/2 from one by -pi/2),
+    q = q0 + slope d; on the 3x finer mesh 2 % more."""
     th = dc.angles()
 
-    def curve(d):
-        return np.sin(2 * th) + (q0 + slope * d) * np.sin(4 * th)
+    def curve(d, theta=th):
+        return (np.sin(2 * theta) + (q0 + slope * d) * np.sin(4 * theta)
+                + 0.05 * np.sin(3 * theta))
 
     x = np.tile([0.0, 0.0, 9e-3, 0.0], 2)
     x[6] = thickness
@@ -232,7 +234,8 @@ def _stand_in_fe(monkeypatch, q0: float, slope: float, thickness: float = 4.5e-3
 def test_sunk_study_on_stand_in_solves(monkeypatch, fake_cache):
     """The 4th-to-2nd ratio 100 q(d) % crosses 100 x 1.8/8.8 where q = 1.8/8.8: with q =
     0.1 + 40 d, at d = (1.8/8.8 - 0.1)/40 m; two units in series at phi = (0, 0) double
-    the curve, at (0, pi/2) keep 2 q sin 4θ; the finer mesh's 2 % is 1.96 % of its peak."""
+    the curve, at (0, pi/2) add the unit turned by pi/2, T(θ) + T(θ + pi/2); the finer
+    mesh's 2 % is 1.96 % of its peak."""
     th, curve = _stand_in_fe(monkeypatch, 0.1, 40.0)
     fake_cache.run = True
     s = cd.sunk()
@@ -242,7 +245,8 @@ def test_sunk_study_on_stand_in_solves(monkeypatch, fake_cache):
     assert s.depth_for_prototype == pytest.approx(want_d, rel=1e-9)
     assert s.ratio_at_depth == pytest.approx(100 * 1.8 / 8.8, rel=1e-9)
     assert s.series_max == pytest.approx(0.05 * 2 * curve(want_d), abs=1e-12)
-    assert s.series_min == pytest.approx(0.05 * 2 * (1.8 / 8.8) * np.sin(4 * th), abs=1e-12)
+    assert s.series_min == pytest.approx(0.05 * (curve(want_d) + curve(want_d, th + np.pi / 2)),
+                                         abs=1e-12)
     assert s.mesh_error == pytest.approx(100 * 0.02 / 1.02, rel=1e-9)
     assert s.eq13_max == pytest.approx(prototype_torque(th, 0.0, 0.0))
     assert s.eq13_min == pytest.approx(prototype_torque(th, 0.0, np.pi / 2))
