@@ -198,6 +198,10 @@ def test_spring_outlines_draw_the_geometry(ax):
     circles = sorted(round(float(np.max(line.get_xdata())), 9) for line in ax.lines
                      if len(line.get_xdata()) == 361)
     assert circles == pytest.approx([25.0, 26.0, 35.0, 40.0])
+    for line in ax.lines:
+        if len(line.get_xdata()) == 361:  # a whole circle about the axis
+            radius = np.hypot(line.get_xdata(), line.get_ydata())
+            assert radius == pytest.approx(np.full(361, radius[0]))
     (mag,) = [line for line in ax.lines if len(line.get_xdata()) != 361]
     x, y = np.asarray(mag.get_xdata()), np.asarray(mag.get_ydata())
     r, th = np.hypot(x, y), np.arctan2(y, x)
@@ -237,6 +241,15 @@ def test_toolchain_layout(ax):
     assert y0 < min(e[2] for e in edges) and max(e[3] for e in edges) < y1
     assert _inside_axes(ax) == []
     assert all(t.get_fontsize() >= 9 for t in _texts(ax))
+
+
+@pytest.mark.parametrize("ax", [(7.0, 2.3)], indirect=True)
+def test_toolchain_without_notes_keeps_its_boxes_inside(ax):
+    drawings.toolchain(ax)
+    boxes = [p for p in ax.patches if isinstance(p, FancyBboxPatch)]
+    y0, y1 = ax.get_ylim()
+    assert all(y0 < b.get_y() - 0.05 and b.get_y() + b.get_height() + 0.05 < y1 for b in boxes)
+    assert _inside_axes(ax) == []
 
 
 @pytest.mark.parametrize("ax", [(7.0, 1.2)], indirect=True)
