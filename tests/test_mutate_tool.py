@@ -60,23 +60,22 @@ def test_a_mutant_changes_one_node(module):
 
 
 def test_every_settings_file_names_existing_tests_and_valid_equivalents():
+    packages = {"top": "."} | {
+        str(d.relative_to(ROOT / "ams")).replace("/", "_"): str(d.relative_to(ROOT / "ams"))
+        for d in (ROOT / "ams").rglob("*") if d.is_dir() and any(d.glob("*.py"))}
+    kinds: dict[tuple[str, str], set[str]] = {}  # (file, stripped line) -> its mutants
     for path in sorted(mutate.CONFIG.glob("*.toml")):
-        if path.stem == "top":  # the top-level modules of ams
-            pkg = "."
-        else:
-            pkg = path.stem.replace("_", "/") if (ROOT / "ams" / path.stem.replace("_", "/")) \
-                .is_dir() else path.stem
-        assert (ROOT / "ams" / pkg).is_dir(), f"{path.name}: no sub-package ams/{pkg}"
-        settings = mutate.config(pkg)
+        assert path.stem in packages, f"{path.name}: no sub-package of ams by that name"
+        settings = mutate.config(packages[path.stem])
         assert settings.get("tests"), f"{path.name}: no tests"
         for test in settings["tests"]:
             assert (ROOT / test.split("::")[0]).is_file(), f"{path.name}: no test file {test}"
-        sources = {}
         for e in settings.get("equivalent", []):
             assert set(e) == {"file", "source", "what", "why"} and e["why"].strip(), e
-            lines = sources.setdefault(e["file"], [
-                ln.strip() for ln in (ROOT / e["file"]).read_text().splitlines()])
-            assert e["source"] in lines, f"{path.name}: {e['file']} has no line {e['source']!r}"
-            kinds = {m.what for m in mutate.file_mutants(ROOT / e["file"])
-                     if lines[m.line - 1] == e["source"]}
-            assert e["what"] in kinds, f"{path.name}: no mutant {e['what']!r} of {e['source']!r}"
+            if not any(f == e["file"] for f, _ in kinds):
+                lines = [ln.strip() for ln in (ROOT / e["file"]).read_text().splitlines()]
+                for m in mutate.file_mutants(ROOT / e["file"]):
+                    kinds.setdefault((e["file"], lines[m.line - 1]), set()).add(m.what)
+            found = kinds.get((e["file"], e["source"]))
+            assert found is not None, f"{path.name}: {e['file']} has no line {e['source']!r}"
+            assert e["what"] in found, f"{path.name}: no mutant {e['what']!r} of {e['source']!r}"
