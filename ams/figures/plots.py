@@ -40,7 +40,8 @@ def radian_ticks(ax: plt.Axes, lo: float = 0.0, hi: float = 2 * np.pi, step: flo
         if abs(k) < 1e-9:
             return "0"
         frac = {0.25: "π/4", 0.5: "π/2", 0.75: "3π/4", 1.0: "π", 1.5: "3π/2", 2.0: "2π"}
-        return frac.get(round(k, 4), f"{k:g}π")
+        sign = "−" if k < 0 else ""
+        return sign + frac.get(round(abs(k), 4), f"{abs(k):g}π")
 
     labels = [label(t) for t in ticks]
     if axis == "x":
