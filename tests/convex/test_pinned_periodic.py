@@ -161,3 +161,20 @@ def test_tightening_is_its_own_convex_solves() -> None:
         assert lo0[i] < least - 1e-4 and largest + 1e-4 < hi0[i]  # both edges move
         assert lo[i] == pytest.approx(least - 1e-6, abs=2e-7)
         assert hi[i] == pytest.approx(largest + 1e-6, abs=2e-7)
+
+
+def test_time_domain_solution_and_its_guess() -> None:
+    """The time-domain cycle (40 samples, no spring): the trapezoid step holds for the
+    angle, the speed closes on itself, each sample lasts T / N; IPOPT starts from the
+    cycle at the mean speed, from which it needs few iterations (29 from a guess that
+    leaves the crank at rest)."""
+    cfg = po.PeriodicConfig(points=8, spring=NoSpring(), sample_time=1 / 400)
+    r = po.solve_time_domain(cfg)
+    n, ts = cfg.intervals, cfg.cycle_time / cfg.intervals
+    assert n == 40 and r.torque.size == n
+    np.testing.assert_allclose(np.diff(r.theta), ts * 0.5 * (r.omega[:-1] + r.omega[1:]),
+                               rtol=1e-8, atol=1e-10)
+    assert r.theta[0] == 0.0 and r.theta[-1] == pytest.approx(2 * np.pi, rel=1e-12)
+    assert r.omega[-1] == r.omega[0]
+    np.testing.assert_allclose(r.duration, ts, rtol=1e-12)
+    assert r.iterations <= 20
