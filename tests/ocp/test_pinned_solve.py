@@ -3,6 +3,7 @@ result): the solve and build times are durations of the call, for IPOPT and fatr
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import pytest
@@ -10,7 +11,7 @@ import pytest
 from ams import ocp
 from ams.ocp import OcpConfig, fatrop
 from ams.ocp import solver as ocp_solver
-from ams.springs.kinds import NoSpring
+from ams.springs.kinds import NoSpring, SineSpring
 
 ONE_TURN = OcpConfig(rpm=600.0, revolutions=1.0, starts=1, spring=NoSpring())
 
@@ -26,3 +27,40 @@ def test_times_are_durations_of_the_call(name: str) -> None:
     assert r.starts[0]["wall"] == pytest.approx(r.solve_time)
     # the solver may have been built (and timed) earlier in this process
     assert 0.0 < built.build_time < 600.0
+
+
+def test_shared_multistart_gives_the_sequential_reports(monkeypatch) -> None:
+    """n_jobs = 2 shares the starts between this process (from the front) and a
+    worker (from the back); with the worker replaced by a thread of this process the
+    reports are the sequential multistart's, start by start, in the starts' order
+    (the solver's calls are serialised: one CasADi solver is not shared by threads)."""
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    import joblib.executor
+
+    cfg = dataclasses.replace(ONE_TURN, spring=SineSpring(), starts=3, sample_time=2e-3)
+    sequential = ocp.solve(cfg)
+    pools: list[ThreadPoolExecutor] = []
+
+    def threads(n: int) -> ThreadPoolExecutor:
+        pools.append(ThreadPoolExecutor(n))
+        return pools[-1]
+
+    lock = threading.Lock()
+    solve = ocp_solver.OcpSolver.solve
+
+    def serialised(self, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003, ANN202
+        with lock:
+            return solve(self, *args, **kwargs)
+
+    monkeypatch.setattr(joblib.executor, "get_memmapping_executor", threads)
+    monkeypatch.setattr(ocp_solver.OcpSolver, "solve", serialised)
+    shared = ocp.solve(cfg, n_jobs=2)
+    for pool in pools:
+        pool.shutdown()
+    assert len(pools) == 1
+    assert [s["design0"] for s in shared.starts] == [s["design0"] for s in sequential.starts]
+    for a, b in zip(shared.starts, sequential.starts, strict=True):
+        assert a["cost"] == pytest.approx(b["cost"], rel=1e-9)
+    assert shared.cost == pytest.approx(sequential.cost, rel=1e-9)
