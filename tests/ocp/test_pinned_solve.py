@@ -6,13 +6,16 @@ from __future__ import annotations
 import dataclasses
 import time
 
+import numpy as np
 import pytest
 
 from ams import ocp
-from ams.ocp import OcpConfig, fatrop
+from ams.core.params import default_setup
+from ams.ocp import OcpConfig, fatrop, guess, stages, transcription
 from ams.ocp import solver as ocp_solver
 from ams.springs.kinds import NoSpring, SineSpring
 
+SETUP = default_setup()
 ONE_TURN = OcpConfig(rpm=600.0, revolutions=1.0, starts=1, spring=NoSpring())
 
 
@@ -64,3 +67,26 @@ def test_shared_multistart_gives_the_sequential_reports(monkeypatch) -> None:
     for a, b in zip(shared.starts, sequential.starts, strict=True):
         assert a["cost"] == pytest.approx(b["cost"], rel=1e-9)
     assert shared.cost == pytest.approx(sequential.cost, rel=1e-9)
+
+
+def test_solver_state_after_a_solve() -> None:
+    """The CPU time counted towards the per-horizon library is that of the solves with
+    the per-stage library only, and only the default build (compile=True) can
+    upgrade itself; the layouts are immutable values."""
+    dconf = dataclasses.replace(ONE_TURN.drivetrain(), theta_init=0.0)
+    w0 = guess.inverse_dynamics_guess(ONE_TURN, np.zeros(2))
+    for mode in (False, "stage"):
+        s = ocp_solver.build_solver(ONE_TURN.n, ONE_TURN.sample_time, dconf, SETUP, mode)
+        assert s.upgrade is None and s.compiled == ("none" if mode is False else "stage")
+        before, c0 = s.mapped_time, time.process_time()
+        s.solve(ONE_TURN, w0)
+        cpu = time.process_time() - c0
+        if mode is False:
+            assert s.mapped_time == before
+        else:
+            assert 0.0 < s.mapped_time - before <= cpu
+    assert ocp_solver.solver_for(ONE_TURN).upgrade is not None
+    for layout in (transcription.Layout(4), stages.StageLayout(4)):
+        assert hash(layout) == hash(dataclasses.replace(layout))
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            layout.n = 5  # type: ignore[misc]
