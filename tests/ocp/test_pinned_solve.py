@@ -72,7 +72,7 @@ def test_shared_multistart_gives_the_sequential_reports(monkeypatch) -> None:
 def test_solver_state_after_a_solve() -> None:
     """The CPU time counted towards the per-horizon library is that of the solves with
     the per-stage library only, and only the default build (compile=True) can
-    upgrade itself; the layouts are immutable values."""
+    upgrade itself; the layouts are immutable values, by default of the sine's design."""
     dconf = dataclasses.replace(ONE_TURN.drivetrain(), theta_init=0.0)
     w0 = guess.inverse_dynamics_guess(ONE_TURN, np.zeros(2))
     for mode in (False, "stage"):
@@ -87,6 +87,7 @@ def test_solver_state_after_a_solve() -> None:
             assert 0.0 < s.mapped_time - before <= cpu
     assert ocp_solver.solver_for(ONE_TURN).upgrade is not None
     for layout in (transcription.Layout(4), stages.StageLayout(4)):
+        assert layout.n_p == SineSpring().n_design  # the default design: a sine's (a, b)
         assert hash(layout) == hash(dataclasses.replace(layout))
         with pytest.raises(dataclasses.FrozenInstanceError):
             layout.n = 5  # type: ignore[misc]
