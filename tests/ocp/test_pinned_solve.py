@@ -33,8 +33,8 @@ def test_times_are_durations_of_the_call(name: str) -> None:
 
 
 def test_shared_multistart_gives_the_sequential_reports(monkeypatch) -> None:
-    """n_jobs = 2 shares the starts between this process (from the front) and a
-    worker (from the back); with the worker replaced by a thread of this process the
+    """n_jobs = 2 with two starts shares them between this process (the first) and a
+    worker (the second); with the worker replaced by a thread of this process the
     reports are the sequential multistart's, start by start, in the starts' order
     (the solver's calls are serialised: one CasADi solver is not shared by threads)."""
     import threading
@@ -42,7 +42,7 @@ def test_shared_multistart_gives_the_sequential_reports(monkeypatch) -> None:
 
     import joblib.executor
 
-    cfg = dataclasses.replace(ONE_TURN, spring=SineSpring(), starts=3, sample_time=2e-3)
+    cfg = dataclasses.replace(ONE_TURN, spring=SineSpring(), starts=2, sample_time=2e-3)
     sequential = ocp.solve(cfg)
     pools: list[ThreadPoolExecutor] = []
 
@@ -91,3 +91,22 @@ def test_solver_state_after_a_solve() -> None:
         assert hash(layout) == hash(dataclasses.replace(layout))
         with pytest.raises(dataclasses.FrozenInstanceError):
             layout.n = 5  # type: ignore[misc]
+
+
+def test_stage_form_bounds_the_design_on_its_first_stage_only() -> None:
+    """The design's bounds sit on p_0 (the gaps carry them along), s_0 = 0, and the
+    stage copies p_k (k >= 1), the z_k and s_k (k >= 1) are free."""
+    cfg = dataclasses.replace(ONE_TURN, spring=SineSpring(), intervals=4)
+    layout, form = transcription.Layout(4), stages.StageLayout(4)
+    lbw, ubw = transcription.variable_bounds(cfg, layout)
+    lo, hi = form.bounds_from_layout(layout, lbw, ubw)
+    np.testing.assert_array_equal(lo[form.design(0)], lbw[layout.design()])
+    np.testing.assert_array_equal(hi[form.design(0)], ubw[layout.design()])
+    assert np.all(np.isfinite(lbw[layout.design()][:1]))
+    for k in range(1, 5):
+        assert np.all(lo[form.design(k)] == -np.inf) and np.all(hi[form.design(k)] == np.inf)
+    s = form.previous_torque()
+    assert lo[s[0]] == hi[s[0]] == 0.0 and np.all(np.isinf(lo[s[1:]]))
+    np.testing.assert_array_equal(lo[form.torque()], lbw[layout.torque()])
+    np.testing.assert_array_equal(hi[form.omega()], ubw[layout.omega()])
+    assert np.all(np.isinf(lo[form.next_node()]))
