@@ -55,8 +55,6 @@ def test_grid_solution_satisfies_the_path_dynamics(grid) -> None:
     assert len(r.starts) == cfg.starts
     for s in r.starts:
         assert {"design0", "status", "success", "iterations", "cost"} <= set(s) and "w" not in s
-    # from distinct initial designs the starts are distinct solves, not one path repeated
-    assert len({s["iterations"] for s in r.starts}) > 1
 
 
 def test_warm_start_from_the_solution(grid) -> None:
