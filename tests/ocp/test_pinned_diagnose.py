@@ -10,6 +10,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from ams.core import loads
 from ams.core.params import default_setup
 from ams.drivetrain import model as drivetrain
 from ams.ocp import OcpConfig, OcpInfeasibleError, SpeedBounds, diagnose, transcription
@@ -20,25 +21,34 @@ SETUP = default_setup()
 NONE = OcpConfig(rpm=600.0, revolutions=2.0, starts=1, spring=NoSpring())
 
 
-def _least_torque_limit(cfg: OcpConfig) -> float:
+def _least_torque_limit(cfg: OcpConfig, setup=SETUP) -> float:  # noqa: ANN001
     """The torque limit below which the ramp-energy condition (module doc) refuses
     ``cfg`` (no spring, time basis): T ramp_angle MARGIN = J_min ((1 - tol) w)^2 / 2."""
     lb, ub = ob.speed_bounds(cfg)
     steps = int(np.ceil(ob.ramp_steps(cfg)))
     ramp = cfg.sample_time * np.sum(0.5 * (ub[:steps] + ub[1:steps + 1]))
     theta = np.linspace(0.0, 2 * np.pi, 2049)
-    j_min = (SETUP.motor.inertia + SETUP.linkage.crank_inertia
-             + float(np.min(drivetrain.load_inertia(theta, cfg.drivetrain(), SETUP))))
+    j_min = (setup.motor.inertia + setup.linkage.crank_inertia
+             + float(np.min(drivetrain.load_inertia(theta, cfg.drivetrain(), setup))))
     kinetic = 0.5 * j_min * ((1 - cfg.bounds.tolerance) * cfg.mean_speed) ** 2
     return kinetic / (diagnose.MARGIN * ramp)
 
 
 def test_torque_limit_refused_exactly_past_the_energy_condition() -> None:
-    limit = _least_torque_limit(NONE)
-    assert 1.0 < limit < 8.0  # 8 N m passes the check (test_ocp), 0.5 N m does not
-    diagnose.refuse_infeasible(dataclasses.replace(NONE, torque_limit=limit * 1.001))
-    with pytest.raises(OcpInfeasibleError, match="torque_limit"):
-        diagnose.refuse_infeasible(dataclasses.replace(NONE, torque_limit=limit * 0.999))
+    """For the four-bar (whose reflected load inertia vanishes at its dead centres) and
+    for a table load of constant inertia 0.01 kg m^2, which adds to J_min."""
+    table = loads.TableLoad((0.01,) * 32, (0.0,) * 32, (0.02,) * 32, 4)
+    heavy = dataclasses.replace(SETUP, table=table)
+    limits = []
+    for setup in (SETUP, heavy):
+        limit = _least_torque_limit(NONE, setup)
+        diagnose.refuse_infeasible(dataclasses.replace(NONE, torque_limit=limit * 1.001), setup)
+        with pytest.raises(OcpInfeasibleError, match="torque_limit"):
+            diagnose.refuse_infeasible(dataclasses.replace(NONE, torque_limit=limit * 0.999),
+                                       setup)
+        limits.append(limit)
+    assert 1.0 < limits[0] < 8.0  # 8 N m passes the check (test_ocp), 0.5 N m does not
+    assert limits[1] > 2 * limits[0]
 
 
 def test_angle_horizon_refused_only_beyond_the_margin() -> None:
