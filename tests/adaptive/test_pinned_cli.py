@@ -55,7 +55,7 @@ def test_a_count_that_is_not_a_whole_number_or_a_zero_speed_is_refused(
         flag, value, tmp_path, seen, capsys) -> None:
     with pytest.raises(SystemExit):
         main(_argv(tmp_path, flag, value))
-    assert flag in capsys.readouterr().err and seen == []
+    assert f"argument {flag}:" in capsys.readouterr().err and seen == []  # the flag's check
 
 
 def test_the_progress_bar_shows_unless_quiet(tmp_path, seen, capsys) -> None:

@@ -16,6 +16,7 @@ from ams import ocp
 from ams.adaptive import envelope, sweep
 from ams.ocp import OcpConfig
 from ams.springs.adaptive import adaptive_phases
+from ams.springs.inertia import magnet_energy
 
 POINT = OcpConfig(rpm=600.0, revolutions=2.0, starts=3)
 
@@ -105,9 +106,15 @@ def test_a_one_point_envelope_and_its_progress_bar(tmp_path, monkeypatch, capsys
         results=[SimpleNamespace(rms=10.0) for _ in configs], solved=len(configs)))
     monkeypatch.setattr(envelope, "climb", lambda point, a, setup, compile, method: _ladder(
         [9.0, 8.0]))
-    one = envelope.size_amplitude([POINT], [2.0, 4.0], root=tmp_path, progress=False)
+    third = dataclasses.replace(POINT, spring=envelope.adaptive_spring(4.0, order=3))
+    one = envelope.size_amplitude([third], [2.0, 4.0], root=tmp_path, progress=False)
     np.testing.assert_allclose(one.mean_rms, [9.0, 8.0])
     assert one.worst_ratio.tolist() == [0.9, 0.8]
+    # the units' order is the point's (3): their magnets and rotors by Eq. 6 of order 3
+    np.testing.assert_allclose(one.magnet_energy, [2 * float(magnet_energy(a, 3))
+                                                   for a in (2.0, 4.0)])
+    assert one.rotor_inertia.tolist() == [envelope.adaptive_spring(a, 3).rotor_inertia
+                                          for a in (2.0, 4.0)]
     points = [POINT, OcpConfig(rpm=450.0, revolutions=2.0, starts=3)]
     for _ in range(2):  # solved, then every ladder from the cache: the bar counts 2 of 2
         envelope.size_amplitude(points, [2.0, 4.0], root=tmp_path / "two", progress=True)
