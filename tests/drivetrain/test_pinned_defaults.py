@@ -1,7 +1,10 @@
 """The drivetrain's default initial crank angle is the paper's theta_init (Sec. 3.3,
-3.3 rad): it sets the linkage angle at t = 0, hence the load inertia the motor sees then."""
+3.3 rad): it sets the linkage angle at t = 0, hence the load inertia the motor sees then;
+and the model's CasADi functions, built once and shared, cannot be changed."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -29,3 +32,11 @@ def test_the_default_sets_the_inertia_at_the_start():
     mass = [float(model.reduced_terms(0.0, 0.0, p, c)[0]) for c in (default, papers, other)]
     assert mass[0] == mass[1]
     assert mass[2] != pytest.approx(mass[1], rel=1e-3)  # the angle matters
+
+
+def test_the_shared_model_functions_are_frozen():
+    config = model.DrivetrainConfig(spring=NoSpring())
+    fn = model.model_functions(config)
+    assert model.model_functions(model.DrivetrainConfig(spring=NoSpring())) is fn  # shared
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fn.f_red = fn.f_ode
