@@ -1,5 +1,6 @@
 """Mutation testing of one sub-package of ``ams``: ``python tools/mutate.py PKG``, or
-``make mutate PKG=adaptive`` (PKG a folder of ``ams``, e.g. ``rig`` or ``fem/design``).
+``make mutate PKG=adaptive`` (PKG a folder of ``ams``, e.g. ``rig`` or ``fem/design``, or ``.`` for
+the top-level modules ``ams/__main__.py`` and ``ams/__init__.py``).
 
 A small AST mutator rather than mutmut or cosmic-ray: neither is in the pinned
 environment, both run the whole test command once per mutant in a fresh interpreter
@@ -63,11 +64,17 @@ ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "tools" / "mutation"
 
 
+def stem(pkg: str) -> str:
+    """File stem of the sub-package's settings and record: ``fem/design`` -> ``fem_design``,
+    and ``.`` (the top-level modules of ``ams``) -> ``top``."""
+    return "top" if pkg.strip("/") == "." else pkg.replace("/", "_")
+
+
 def config(pkg: str) -> dict:
     """The sub-package's mutation settings (empty if it has none)."""
     import tomllib
 
-    path = CONFIG / f"{pkg.replace('/', '_')}.toml"
+    path = CONFIG / f"{stem(pkg)}.toml"
     return tomllib.loads(path.read_text()) if path.exists() else {}
 
 
@@ -197,9 +204,10 @@ def _stmt_of(tree: ast.AST) -> dict[int, ast.stmt]:
 
 
 def modules(pkg: str) -> list[Path]:
-    """The sub-package's modules (not those of its own sub-packages)."""
+    """The sub-package's modules (not those of its own sub-packages); for ``.`` also
+    ``ams/__init__.py``, whose :func:`ams.lazy_exports` every sub-package face uses."""
     base = ROOT / "ams" / pkg
-    return sorted(p for p in base.glob("*.py") if p.name != "__init__.py")
+    return sorted(p for p in base.glob("*.py") if p.name != "__init__.py" or base == ROOT / "ams")
 
 
 def mutants(pkg: str) -> list[Mutant]:
@@ -440,7 +448,7 @@ def main(argv: list[str] | None = None) -> int:
                 finally:
                     target.write_text(original)
                 if m.status.startswith("error"):
-                    shutil.copy(log, out_dir / f"{args.pkg.replace('/', '_')}_error_{k}.txt")
+                    shutil.copy(log, out_dir / f"{stem(args.pkg)}_error_{k}.txt")
             print(f"[{k:3d}/{len(sample)}] {m.status:9s} {m.seconds:5.1f} s  {m.file}:{m.line} "
                   f"{m.what}", flush=True)
     killed = sum(m.status in ("killed", "timeout") for m in sample)
@@ -467,7 +475,7 @@ def main(argv: list[str] | None = None) -> int:
           f"non-equivalent mutants ({100 * raw:.1f} % of all)")
     record = {"pkg": args.pkg, "seed": args.seed, "tests": tests, "total": len(everything),
               "score": score, "raw_score": raw, "mutants": [asdict(m) for m in sample]}
-    dest = Path(args.record) if args.record else out_dir / f"{args.pkg.replace('/', '_')}.json"
+    dest = Path(args.record) if args.record else out_dir / f"{stem(args.pkg)}.json"
     dest.write_text(json.dumps(record, indent=1))
     return 0
 
