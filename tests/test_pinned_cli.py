@@ -20,7 +20,7 @@ ROWS = [sc.Row("a.x", "a number", 1.0, 2.5, "N m", "Table 9", "rel 1 %", "off", 
                "result")]
 
 
-@pytest.fixture
+@pytest.fixture(autouse=True)
 def calls(monkeypatch):
     """Every call of the scorecard and of the reference functions, in order."""
     seen: list[tuple] = []
@@ -44,7 +44,9 @@ def test_scorecard_prints_the_table_and_exits_0(calls, capsys):
 
 def test_scorecard_json_and_recompute(calls, capsys):
     assert cli.main(["scorecard", "--json", "--recompute"]) == 0
-    assert json.loads(capsys.readouterr().out) == sc.as_dicts(ROWS)
+    out = capsys.readouterr().out
+    assert json.loads(out) == sc.as_dicts(ROWS)
+    assert out == json.dumps(sc.as_dicts(ROWS), indent=1) + "\n"  # one space per level
     assert calls == [("scorecard", True)]
 
 
@@ -67,13 +69,14 @@ def test_check_reference_exits_0_when_equal_and_1_when_a_number_moved(calls, mon
     assert out.out == ""  # a failed check prints no table
 
 
-def test_reproduce_passes_its_modules_and_flags(monkeypatch):
+def test_reproduce_passes_its_modules_and_flags(calls, monkeypatch):
     seen = []
     monkeypatch.setattr(cli, "reproduce", lambda mods, everything, prune: seen.append(
         (mods, everything, prune)))
     assert cli.main(["reproduce"]) == 0
     assert cli.main(["reproduce", "rig.ilc", "fourier", "--all", "--prune"]) == 0
     assert seen == [([], False, False), (["rig.ilc", "fourier"], True, True)]
+    assert calls == []  # no scorecard
 
 
 def test_reproduce_of_an_unknown_module_exits_2_naming_it(monkeypatch, capsys):
@@ -87,7 +90,7 @@ def test_reproduce_of_an_unknown_module_exits_2_naming_it(monkeypatch, capsys):
     assert "no chapter module 'nowhere'" in capsys.readouterr().err
 
 
-def test_sweep_and_design_go_to_their_commands(monkeypatch, tmp_path):
+def test_sweep_and_design_go_to_their_commands(calls, monkeypatch, tmp_path):
     """``design`` hands the chapter's FE-designed unit to the design command (a stand-in
     module here: the real one imports the FE chapter)."""
     seen = []
@@ -104,6 +107,7 @@ def test_sweep_and_design_go_to_their_commands(monkeypatch, tmp_path):
     machine.write_text("")
     assert cli.main(["design", str(machine)]) == 6
     assert seen == [("sweep", "sweep"), ("design", unit.fe_unit)]
+    assert calls == []
 
 
 def test_a_command_is_required(capsys):
