@@ -130,6 +130,8 @@ def test_meaning_ignores_docstrings_comments_and_layout_only():
     assert deps.meaning("def f(x):\n    return x - 1\n") != base
     assert deps.meaning("def f(x):\n    'only a doc'\n") == deps.meaning("def f(x):\n    pass\n")
     assert deps.meaning("x = 'not a docstring'\n") != deps.meaning("x = 'other'\n")
+    # the form of the text is part of every committed key: pinned
+    assert deps.meaning("x = 1\n") == "Module([Assign([Name('x', Store())], Constant(1))], [])"
 
 
 def test_module_imports_resolves_relative_levels_and_members(tree):

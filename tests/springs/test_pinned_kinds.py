@@ -176,6 +176,13 @@ def test_resolvable_order_and_sample_counts():
         fourier.basis(np.zeros(100), 5 * 10**5)  # 10^8 + 100 entries: refused before any is made
 
 
+def test_the_basis_size_bound_is_inclusive(monkeypatch):
+    monkeypatch.setattr(fourier, "MAX_BASIS_ENTRIES", 15)
+    assert fourier.basis([0.0, 1.0, 2.0], 2).shape == (3, 5)  # exactly 15 entries: built
+    with pytest.raises(ValueError, match="basis of 4 x 5 entries is too large"):
+        fourier.basis([0.0, 1.0, 2.0, 3.0], 2)
+
+
 def test_phases_lie_in_the_half_open_period_and_the_mean_is_kept():
     for n in (8, 12, 16):
         grid = np.linspace(0, 2 * np.pi, n, endpoint=False)
