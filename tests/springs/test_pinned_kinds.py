@@ -121,6 +121,10 @@ def test_resultants_wrap_to_one_period():
     assert a == 2.0 and ph == pytest.approx(0.1 + np.pi / 2 - np.pi)  # flipped, wrapped
     a, ph = kinds.SineSpring(order=2).resultant(np.array([0.0, 3.0]))
     assert a == 3.0 and ph == pytest.approx(np.pi / 4)
+    a, ph = series.FourierSeriesSpring((2, 3), polar=True).resultant(np.array([2.0, 3.0, 1, 1]))
+    assert a == 2.0 and ph == pytest.approx(3.0 - np.pi)
+    a, ph = series.FourierSeriesSpring((2, 3), polar=True).resultant(np.array([-2.0, 0.1, 1, 1]))
+    assert a == 2.0 and ph == pytest.approx(0.1 - np.pi / 2)
     a, ph = series.FourierSeriesSpring((2, 3)).resultant(np.array([0.0, -3.0, 9.0, 9.0]))
     assert a == 3.0 and ph == pytest.approx(-np.pi / 4)
 
@@ -194,3 +198,5 @@ def test_phases_lie_in_the_half_open_period_and_the_mean_is_kept():
     with pytest.warns(fourier.MeanTorqueWarning):
         dec = fourier.decompose(grid, 0.5 + np.sin(grid))
     assert fourier.reconstruct(grid, dec) == pytest.approx(0.5 + np.sin(grid), abs=1e-12)
+    errors = fourier.truncation_error(dec, grid, 0.5 + np.sin(grid))  # the mean always in
+    assert errors[0] == pytest.approx(np.sqrt(0.5)) and errors[-1] == pytest.approx(0, abs=1e-12)
