@@ -126,6 +126,8 @@ def test_table1_sections_and_their_rules(tmp_path):
         dataclasses.replace(setup.linkage, crank_inertia=0.0)
     with pytest.raises(ValueError, match="magnet.utilisation must be at most 1"):
         dataclasses.replace(setup.magnet, utilisation=1.5)
+    with pytest.raises(ValueError, match="linkage cannot assemble"):
+        params.Linkage(1.0, 2.0, 6.0, 3.0, 1e-3, 0.0)  # longest = sum of the others: flat
     # Grashof: s + l < p + q, strictly; equality folds flat
     with pytest.raises(ValueError, match="not a Grashof linkage"):
         params.Linkage(1.0, 2.0, 2.0, 1.0, 1e-3, 0.0)  # s + l = 3 = p + q

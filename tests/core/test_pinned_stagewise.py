@@ -44,6 +44,11 @@ def test_derivatives_equal_those_of_the_whole_problem(with_objective):
     objective = _objective if with_objective else None
     nlp = stagewise.build(_stage(), INDEX, N_W, DATA, 1, objective=objective)
     assert (nlp.n_w, nlp.n_g, nlp.n_par, nlp.compiled, nlp.library) == (5, 6, 1, "none", "")
+    # the functions' names are the symbols a compiled horizon library is loaded by
+    assert str(nlp.nlp["f"]).startswith("ams_nlp_f(") and str(nlp.nlp["g"]).startswith(
+        "ams_nlp_g(")
+    assert [fn.name() for fn in (nlp.grad_f, nlp.jac_g, nlp.hess_lag)] == [
+        "ams_grad_f", "ams_jac_g", "ams_hess_lag"]
     w, par = ca.SX.sym("w", N_W), ca.SX.sym("P", 1)
     sigma, lam = ca.SX.sym("s"), ca.SX.sym("l", 2 * N)
     f, g = _whole(w, par)
