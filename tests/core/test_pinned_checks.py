@@ -1,8 +1,10 @@
 """The argument checks, the file and folder checks, the angle wrap and the worker guard
 on hand-picked values at their edges (each bound itself, just past it, each type)."""
 
+import ctypes
 import multiprocessing
 import os
+import types
 
 import numpy as np
 import pytest
@@ -133,3 +135,15 @@ def test_a_worker_arms_its_parent_death_signal_once_and_the_main_process_not_at_
     first, second, pid = here.recv()
     child.join(10)
     assert (first, second) == (True, True) and child.exitcode == 0 and pid == child.pid
+
+
+def test_arming_in_this_process_as_if_it_were_a_worker(monkeypatch):
+    """The same in this process, with a stand-in for its multiprocessing parent (its real
+    parent); the parent-death signal is cleared again afterwards."""
+    parent = types.SimpleNamespace(pid=os.getppid())
+    monkeypatch.setattr(workers.multiprocessing, "parent_process", lambda: parent)
+    try:
+        assert workers.die_with_parent() is True
+        assert workers.die_with_parent() is True  # already armed: at once
+    finally:
+        ctypes.CDLL(None).prctl(workers.PR_SET_PDEATHSIG, 0, 0, 0, 0)

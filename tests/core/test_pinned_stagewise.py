@@ -136,3 +136,4 @@ def test_a_fresh_claim_holds_and_is_released_by_its_owner(tmp_path):
     assert jit.claim(lib) is False  # a live claim (just made) is not broken
     lib.with_suffix(".claim").unlink()
     assert jit.claim(lib) is True
+
