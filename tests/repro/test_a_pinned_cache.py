@@ -21,7 +21,10 @@ LOADED: list[int] = []  # appended to when a Probe is unpickled
 
 
 class Probe:
-    """An object whose unpickling is seen."""
+    """An object whose unpickling is seen (it has a state, so pickle restores it)."""
+
+    def __init__(self):
+        self.flag = 1
 
     def __setstate__(self, state):
         LOADED.append(1)
@@ -165,17 +168,13 @@ def test_a_refusal_says_which_file_changed(tmp_path):
     assert "missing: no entry was computed for these inputs" in text
 
 
-def _store_where_it_cannot(tmp_path):
+def test_a_result_that_cannot_be_stored_warns_at_the_caller(tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")
-    return cache.get_or_compute("r", compute, {"a": 1}, Result, root=blocker)
-
-
-def test_a_result_that_cannot_be_stored_warns_at_the_caller(tmp_path):
     with pytest.warns(RuntimeWarning, match="cannot store the computed result r/") as rec:
-        got = outcome(_store_where_it_cannot, tmp_path)
-    assert isinstance(got, Result) and got.value == 1.5
-    assert rec[0].filename == __file__
+        got = cache.get_or_compute("r", compute, {"a": 1}, Result, root=blocker)
+    assert got.value == 1.5
+    assert rec[0].filename == __file__  # stacklevel: the line that asked for the result
 
 
 def test_a_computed_result_of_its_type_is_returned_and_another_refused(tmp_path):
