@@ -93,6 +93,15 @@ def test_the_modules_and_data_files_a_result_depends_on(tree):
     assert sorted(of(tree, "ams.sub.c")) == [
         "ams/__init__.py", "ams/core/__init__.py", "ams/core/unused.py",
         "ams/sub/__init__.py", "ams/sub/c.py"]
+    # a root's packages count, and what they import: ams.pkg imports dep
+    assert sorted(of(tree, "ams.core.unused")) == [
+        "ams/__init__.py", "ams/core/__init__.py", "ams/core/unused.py"]
+    (tree / "ams/pkg").mkdir()
+    (tree / "ams/pkg/__init__.py").write_text("from . import dep\n")
+    (tree / "ams/pkg/dep.py").write_text("y = 2\n")
+    (tree / "ams/pkg/leaf.py").write_text("x = 1\n")
+    assert sorted(of(tree, "ams.pkg.leaf")) == [
+        "ams/__init__.py", "ams/pkg/__init__.py", "ams/pkg/dep.py", "ams/pkg/leaf.py"]
     assert of(tree, "ams.repro.cache") == {}  # a storage module is neither hashed nor followed
 
 

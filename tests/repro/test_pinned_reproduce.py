@@ -85,14 +85,15 @@ def test_a_loaded_result_replaces_nothing(tmp_path, monkeypatch, capsys):
     def chapter():
         cache.get_or_compute("r", lambda: Value(np.full(2, 3.0)), {"a": 1}, Value, root=root,
                              module="ams.core.backend")
-        cache.get_or_compute("q", lambda: Value(np.zeros(1)), {"b": 1}, Value, root=root,
-                             module="ams.core.angles")
+        for name in ("q", "s"):
+            cache.get_or_compute(name, lambda: Value(np.zeros(1)), {"b": 1}, Value, root=root,
+                                 module="ams.core.angles")
 
     chapters(monkeypatch, ch=chapter)
     assert repro.reproduce(["ch"], root=root) == []
     assert (root / "r" / f"{old}.json").exists()
     out = capsys.readouterr().out
-    assert "   1 computed (q), 1 loaded, " in out
+    assert "   2 computed (q, s), 1 loaded, " in out
 
 
 def test_prune_removes_unread_files_written_before_the_start_only(tmp_path, monkeypatch,
