@@ -136,6 +136,11 @@ def test_a_chapter_that_computes_is_timed_into_a_new_folder(tmp_path, user_cache
     repro.reproduce(root=root)
     times = json.loads((user_cache / "reproduce_times.json").read_text())
     assert list(times) == ["ch"] and times["ch"] >= 0
+    chapters(monkeypatch, more=lambda: cache.get_or_compute(
+        "r", lambda: Value(np.zeros(1)), {"a": 2}, Value, root=root, module="ams.core.angles"))
+    repro.reproduce(root=root)  # the folder exists now: the record grows
+    assert sorted(json.loads((user_cache / "reproduce_times.json").read_text())) == [
+        "ch", "more"]
 
 
 def test_a_row_is_frozen():
