@@ -84,7 +84,7 @@ def test_a_stage_without_cost_and_a_single_variable():
 def test_bad_arguments_are_named():
     stage = _stage()
     with pytest.raises(ValueError, match=r"n_w must be an integer in \[1, 100000000\]"):
-        stagewise.build(stage, INDEX, 10**8 + 1, DATA, 1)
+        stagewise.build(stage, INDEX[:, :2], 10**8 + 1, DATA, 1)  # n_w is checked first
     with pytest.raises(ValueError, match=r"n_par must be an integer in \[0, 1000000\]"):
         stagewise.build(stage, INDEX, N_W, DATA, 10**6 + 1)
     with pytest.raises(ValueError, match="n_par = 61 must be the stage's parameter count 1"):
