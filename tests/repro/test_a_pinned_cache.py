@@ -88,7 +88,7 @@ def test_canonical_forms():
 
 
 def test_the_key_is_20_hex_digits_and_follows_name_inputs_and_code():
-    k = cache.cache_key("r", {"a": 1}, "ams.core.angles")
+    k = outcome(cache.cache_key, "r", {"a": 1}, "ams.core.angles")
     assert len(k) == 20 and int(k, 16) >= 0
     assert k == cache.cache_key("r", {"a": 1}, "ams.core.angles")
     assert k != cache.cache_key("s", {"a": 1}, "ams.core.angles")
@@ -168,11 +168,14 @@ def test_a_refusal_says_which_file_changed(tmp_path):
     assert "missing: no entry was computed for these inputs" in text
 
 
-def test_a_result_that_cannot_be_stored_warns_at_the_caller(tmp_path):
+def test_an_unstorable_result_warns_at_the_caller(tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("")
+    producer = tmp_path / "producer.py"  # a producing module of one line: a tiny key
+    producer.write_text("x = 1\n")
     with pytest.warns(RuntimeWarning, match="cannot store the computed result r/") as rec:
-        got = cache.get_or_compute("r", compute, {"a": 1}, Result, root=blocker)
+        got = cache.get_or_compute("r", compute, {"a": 1}, Result, root=blocker,
+                                   module=producer)
     assert got.value == 1.5
     assert rec[0].filename == __file__  # stacklevel: the line that asked for the result
 
