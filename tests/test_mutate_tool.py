@@ -79,3 +79,14 @@ def test_every_settings_file_names_existing_tests_and_valid_equivalents():
             found = kinds.get((e["file"], e["source"]))
             assert found is not None, f"{path.name}: {e['file']} has no line {e['source']!r}"
             assert e["what"] in found, f"{path.name}: no mutant {e['what']!r} of {e['source']!r}"
+
+
+def test_a_failure_counts_as_stale_only_when_a_committed_result_was_refused():
+    assert mutate.from_committed_result(
+        "ams.repro.cache.StaleResult: cached result fem_x/abc is needed but missing")
+    assert mutate.from_committed_result(
+        "Failed: tests/x.py::test_y reads committed results (fem_x) but is not marked")
+    # a real kill whose traceback or message merely mentions the word
+    assert not mutate.from_committed_result(
+        "AssertionError: assert 'except cache.StaleResult' in text")
+    assert not mutate.from_committed_result("ValueError: load-only folder refused")

@@ -256,6 +256,20 @@ def mutated_source(m: Mutant) -> str:
 STALE = ("StaleResult", "reads committed results")
 
 
+def _crash(report) -> str:
+    """The exception line of a failed report (``Type: message``), else its whole text."""
+    crash = getattr(report.longrepr, "reprcrash", None)
+    return str(crash.message) if crash is not None else str(report.longrepr)
+
+
+def from_committed_result(crash: str) -> bool:
+    """True if a failure's exception line says a committed result was refused: a
+    :class:`~ams.repro.cache.StaleResult` raised, or the conftest's guard against an
+    unmarked test that reads committed results (not the word in a traceback's source)."""
+    head = crash.split(":", 1)[0]
+    return head.rsplit(".", 1)[-1] == "StaleResult" or STALE[1] in crash
+
+
 class _Recorder:
     """pytest plugin (in the child): did a failure come from a committed result?"""
 
@@ -266,11 +280,11 @@ class _Recorder:
     def pytest_runtest_logreport(self, report) -> None:
         if report.failed:
             self.failed += 1
-            if any(s in str(report.longrepr) for s in STALE):
+            if from_committed_result(_crash(report)):
                 self.stale = True
 
     def pytest_collectreport(self, report) -> None:
-        if report.failed and any(s in str(report.longrepr) for s in STALE):
+        if report.failed and from_committed_result(_crash(report)):
             self.stale = True
 
 
