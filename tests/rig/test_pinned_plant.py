@@ -10,7 +10,7 @@ import numpy as np
 
 from ams.rig import ilc, model_link, plant
 from ams.rig.plant import Mismatches
-from ams.rig.run import RigSettings
+from ams.rig.run import RigSettings, run_rig
 from ams.springs.prototype import prototype_torque
 
 THETA = np.linspace(-np.pi, np.pi, 181)
@@ -31,6 +31,19 @@ def test_spring_is_eq13_and_each_unit_carries_its_own_amplitudes() -> None:
     derivative = (plant.spring_energy(THETA + h, par)
                   - plant.spring_energy(THETA - h, par)) / (2 * h)
     np.testing.assert_allclose(plant.spring_torque(THETA, par), -derivative, atol=1e-7)
+
+
+def test_the_coupling_closes_the_energy_balance() -> None:
+    """A spin-up through the compliant coupling (3000 N m/rad; damper 0.5 and 0 N m s/rad):
+    the motor's work is the stored energy's change (kinetic, spring, coupling) plus every
+    loss integrated by the plant, the coupling damper's c (w_m - w_c)^2 included."""
+    n = 400
+    ref = 40.0 * (1 - np.exp(-np.arange(n) / (4000.0 * 0.02)))
+    runs = [run_rig(ref, np.zeros(n), model_link.MINIMAL_SETTING,
+                    RigSettings(mismatches=Mismatches(compliance=True, coupling_damping=c)))
+            for c in (0.5, 0.0)]
+    for r in runs:
+        assert r.balance_error < 1e-8 and r.work_true > 1.0
 
 
 def test_a_stiff_coupling_lifts_like_the_rigid_plant() -> None:
