@@ -15,6 +15,7 @@ from ams.design.run import CASES, DesignRun
 
 
 def _run(sized: bool, p: int = 3) -> DesignRun:
+    """A made-up run of ``p`` points (sizing arrays empty unless ``sized``)."""
     rng = np.random.default_rng(5)
     values: dict = {}
     for f in dataclasses.fields(DesignRun):
@@ -40,42 +41,35 @@ def _run(sized: bool, p: int = 3) -> DesignRun:
     return DesignRun(**values)
 
 
-@pytest.fixture(scope="module")
-def given():
-    """A run whose unit amplitude was given (no sizing) and its figures."""
+def test_bars_and_note_are_the_runs_numbers_where_a_reader_looks() -> None:
+    """One set of figures (they take most of a second): the RMS bars, then the note of
+    the given amplitude in the sizing figure."""
     r = _run(False)
     figs = report.figures(r)
-    yield r, figs
-    for f in figs.values():
-        plt.close(f)
-
-
-def test_rms_bars_are_the_runs_values_side_by_side(given) -> None:
-    r, figs = given
-    (ax,) = figs["rms"].axes
-    bars = ax.patches
-    assert len(bars) == len(CASES) * r.rpm.size
-    for k, c in enumerate(CASES):
+    try:
+        (ax,) = figs["rms"].axes
+        bars = ax.patches
+        assert len(bars) == len(CASES) * r.rpm.size
+        for k, c in enumerate(CASES):
+            for i in range(r.rpm.size):
+                bar = bars[k * r.rpm.size + i]
+                assert bar.get_height() == pytest.approx(getattr(r, f"{c}_rms")[i])
         for i in range(r.rpm.size):
-            bar = bars[k * r.rpm.size + i]
-            assert bar.get_height() == pytest.approx(getattr(r, f"{c}_rms")[i])
-    for i in range(r.rpm.size):
-        group = [bars[k * r.rpm.size + i] for k in range(len(CASES))]
-        left = [b.get_x() for b in group]
-        right = [b.get_x() + b.get_width() for b in group]
-        assert right[:-1] == pytest.approx(left[1:])  # touching, in the cases' order
-        assert 0.5 * (left[0] + right[-1]) == pytest.approx(i)  # centred on its tick
-        assert i - 0.5 < left[0] and right[-1] < i + 0.5  # within its slot
-    np.testing.assert_array_equal(ax.get_xticks(), np.arange(r.rpm.size))
-
-
-def test_the_given_amplitude_note_lies_inside_its_axes(given) -> None:
-    _, figs = given
-    fig = figs["sizing"]
-    fig.canvas.draw()
-    (ax,) = fig.axes
-    (text,) = ax.texts
-    assert "unit amplitude given: 2.5 N m" == text.get_text()
-    box, frame = text.get_window_extent(), ax.get_window_extent()
-    assert frame.x0 < box.x0 and box.x1 < frame.x1
-    assert frame.y0 < box.y0 and box.y1 < frame.y1
+            group = [bars[k * r.rpm.size + i] for k in range(len(CASES))]
+            left = [b.get_x() for b in group]
+            right = [b.get_x() + b.get_width() for b in group]
+            assert right[:-1] == pytest.approx(left[1:])  # touching, in the cases' order
+            assert 0.5 * (left[0] + right[-1]) == pytest.approx(i)  # centred on its tick
+            assert i - 0.5 < left[0] and right[-1] < i + 0.5  # within its slot
+        np.testing.assert_array_equal(ax.get_xticks(), np.arange(r.rpm.size))
+        fig = figs["sizing"]
+        fig.canvas.draw()
+        (ax,) = fig.axes
+        (text,) = ax.texts
+        assert text.get_text() == "unit amplitude given: 2.5 N m"
+        box, frame = text.get_window_extent(), ax.get_window_extent()
+        assert frame.x0 < box.x0 and box.x1 < frame.x1
+        assert frame.y0 < box.y0 and box.y1 < frame.y1
+    finally:
+        for f in figs.values():
+            plt.close(f)
