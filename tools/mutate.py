@@ -23,7 +23,9 @@ Rules:
 * Tests: ``-m "not results"`` on the sub-package's fast test files (:data:`CONFIG`),
   stopping at the first failure (``-x``). A baseline run records which test executed which
   line; a mutant then runs only the tests that executed its statement (all of them for a
-  statement run at import, ``--no-select`` for all always), each mutant with a timeout of 3 x the
+  statement run at import, ``--no-select`` for all always), and a mutant that survives
+  them runs against all listed tests (a line run while a cached object is built is traced
+  to the first test that built it only), each mutant with a timeout of 3 x the
   baseline run + 10 s (a timeout counts as killed: the mutant hangs or crawls).
 * A mutant that breaks the import of a test module counts as killed (pytest exit codes 1, 2
   and 4). A failure caused by a committed result (``StaleResult``, or the conftest's "reads
@@ -464,6 +466,11 @@ def main(argv: list[str] | None = None) -> int:
                 target.write_text(mutated_source(m))
                 try:
                     m.status, m.seconds = _run(tree, chosen, log, timeout)
+                    if m.status in ("survived", "stale") and chosen != tests:
+                        # a line run only while a cached object was built is traced to the
+                        # first test that built it: a survivor faces every listed test
+                        m.status, more = _run(tree, tests, log, timeout)
+                        m.seconds += more
                 finally:
                     target.write_text(original)
                 if m.status.startswith("error"):
