@@ -102,3 +102,12 @@ def test_parameter_dataclasses_check_their_numbers():
     assert dataclasses.replace(s.load, damping=0.0).damping == 0.0  # frictionless is fine
     with pytest.raises(TypeError, match="setup.motor"):
         dataclasses.replace(s, motor=None)
+
+
+def test_test_file_names_are_unique():
+    """The test folders are not packages, so pytest imports test files by their base
+    name: two files of one name in two folders fail the collection of both."""
+    from collections import Counter
+
+    names = Counter(p.name for p in (params.ROOT / "tests").rglob("test_*.py"))
+    assert not [n for n, k in names.items() if k > 1]

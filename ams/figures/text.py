@@ -15,13 +15,15 @@ from .plots import table
 
 def signed(x: float, digits: int) -> str:
     """``x`` with its sign and ``digits`` decimals, a typographic minus, and never
-    ``-0.00`` (a value that rounds to zero prints as ``+0.00``); units: those of ``x``."""
+    ``-0.00`` (a value that rounds to zero prints as ``+0.00``); in the units of ``x``
+    (N m, %, pp or rad in the chapters)."""
     text = f"{x:+.{digits}f}"
     return text.replace("-", "+", 1) if float(text) == 0 else text.replace("-", "−")
 
 
 def general(x: float) -> str:
-    """Three significant digits, ``∞`` for an infinite value (units: those of ``x``)."""
+    """Three significant digits, ``∞`` for an infinite value; in the units of ``x`` (N m,
+    kg m^2 or s in the chapters)."""
     return "∞" if not np.isfinite(x) else f"{x:.3g}"
 
 
