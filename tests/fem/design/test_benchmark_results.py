@@ -19,9 +19,14 @@ pytestmark = pytest.mark.results
 def test_every_run_is_complete_and_monotone():
     for r in db.runs():
         assert r.costs.shape == r.matches.shape == (db.EVALS,)
-        assert np.all(np.diff(r.costs) <= 0), (r.method, r.seed)
-        assert r.n_distinct >= db.EVALS or r.stop.startswith("converged"), (r.method, r.stop)
-        assert np.all((r.matches >= 0) & (r.matches <= 100))
+        assert np.all(r.costs[1:] <= r.costs[:-1]), (r.method, r.seed)  # inf until scored
+        # the budget is spent (NOMAD's count of evaluations includes points it asked for
+        # twice, which the log answers) or the method stopped on its own criterion
+        assert (r.n_distinct >= db.EVALS or "blackbox evaluations" in r.stop
+                or r.stop.startswith("converged")), (r.method, r.stop)
+        scored = np.isfinite(r.matches)  # NaN until the first candidate is solved
+        assert np.all(scored[np.argmax(scored):]) and scored[-1]
+        assert np.all((r.matches[scored] >= 0) & (r.matches[scored] <= 100))
 
 
 def test_nomad_smart_seed_0_is_the_design_run():
