@@ -88,13 +88,12 @@ book: $(STAMP) $(MATHJAX) notebooks
 check-stale: $(STAMP) $(MATHJAX)
 	.ci/book_staleness
 
-# The tests, on two workers (pytest-xdist): those that need no committed result first
-# (fast feedback), then the rest.
+# The tests, on two workers (pytest-xdist), in one session (one collection): those that
+# need no committed result are ordered first (tests/conftest.py), then the rest.
 TEST_WORKERS ?= 2
 test: $(STAMP)
-	$(PY) -m ruff check ams tests bench
-	$(PY) -m pytest -n $(TEST_WORKERS) -m "not results"
-	$(PY) -m pytest -n $(TEST_WORKERS) -m results
+	$(PY) -m ruff check ams tests bench tools
+	$(PY) -m pytest -n $(TEST_WORKERS)
 
 # Style, the import layers of pyproject.toml ([tool.importlinter]) and the types.
 lint: $(STAMP)

@@ -27,6 +27,12 @@ def pytest_unconfigure(config: pytest.Config) -> None:
     _SCOPE.close()
 
 
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Tests that need no committed result run first (fast feedback), then the ``results``
+    tests; each group keeps its collection order."""
+    items.sort(key=lambda item: item.get_closest_marker("results") is not None)
+
+
 def _check_marker(item: pytest.Item, events: list[cache.CacheEvent]) -> None:
     used = sorted({e.name for e in events if e.root.resolve() == COMMITTED})
     if used and item.get_closest_marker("results") is None:
