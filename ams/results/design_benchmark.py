@@ -27,7 +27,9 @@ from ..repro import cache
 from . import component_design as cd
 
 CODE = cd.CODE + (bench, profiles, sys.modules[__name__])
+#: The seeds every method runs with (each a problem of the profiles).
 SEEDS = (0, 1, 2, 3, 4)
+#: The budget of distinct evaluations of every run.
 EVALS = 300
 #: Evaluation counts of the summary table.
 CHECKPOINTS = (50, 100, 300)
