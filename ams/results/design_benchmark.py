@@ -33,9 +33,10 @@ SEEDS = (0, 1, 2, 3, 4)
 EVALS = 300
 #: Evaluation counts of the summary table.
 CHECKPOINTS = (50, 100, 300)
-#: Moré-Wild tolerance: a run has solved a problem once its best cost has closed this
-#: share of the gap between the start's cost and the best cost any run found.
-TAU = 1e-2
+#: Moré-Wild tolerance: a run has solved a problem once its best cost is within this share
+#: of the gap between the random start's cost and the best cost any run found (0.1: it has
+#: closed 90 % of the gap).
+TAU = 0.1
 #: Goal for the whole benchmark on 2 cores (s).
 GOAL_SECONDS = 360.0
 #: Processes that evaluate candidates in every run (NOMAD's blocks, DE's and CMA-ES's
@@ -184,6 +185,20 @@ def verdict(s: Summary, evals: int = 100) -> str:
     return (f"{head}: its median match is {abs(adv):.2f} "
             f"percentage points {'above' if adv >= 0 else 'below'} the best other method's "
             f"({other}), and it has the lowest cost on {wins} of {seeds} seeds")
+
+
+def solved_text(s: Summary) -> str:
+    """The profiles in one clause: how many seeds each method solves to :data:`TAU` within
+    the budget, and which methods solve every seed at their first evaluation (their
+    start); counts of seeds, no units."""
+    n = s.costs.shape[1]
+    parts = ", ".join(f"{m} {int(np.sum(np.isfinite(s.solve[:, i])))} of {n}"
+                      for i, m in enumerate(s.methods))
+    text = f"seeds solved to τ = {TAU:g} within {s.costs.shape[2]} evaluations: {parts}"
+    first = [m for i, m in enumerate(s.methods) if np.all(s.solve[:, i] == 1)]
+    if first:
+        text += f"; {' and '.join(first)} already at the first evaluation (the start)"
+    return text
 
 
 def scorecard_values(recompute: bool = False) -> dict[str, float]:

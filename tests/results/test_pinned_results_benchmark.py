@@ -22,7 +22,7 @@ def _run(method: str, seed: int, best: float) -> db.BenchmarkRun:
                            db.EVALS, 7, 3, 10.0, 0.5 * db.EVALS, "evaluation budget")
 
 
-def _runs(smart: float = 0.05, other: float = 0.2) -> list[db.BenchmarkRun]:
+def _runs(smart: float = 0.05, other: float = 0.9) -> list[db.BenchmarkRun]:
     return [_run(m, s, smart if m == "NOMAD smart" else other)
             for m in bench.METHODS for s in db.SEEDS]
 
@@ -64,14 +64,14 @@ def test_summary_rows_and_reasons(monkeypatch):
     assert s.methods == tuple(bench.METHODS)
     assert s.costs.shape == s.matches.shape == (5, 5, db.EVALS)
     np.testing.assert_allclose(s.f0, 2.0 + np.arange(5))  # the random start's cost
-    # every method closes 99 % of the gap only if it reaches the best cost found (0.05)
+    # only NOMAD smart closes 90 % of the gap (the others stay at 0.9, above every target)
     assert np.all(s.solve[:, 0] == 100) and np.all(np.isinf(s.solve[:, 1:]))
     assert s.seconds == pytest.approx(25 * 0.5 * db.EVALS / db.N_PROCESSES)
     np.testing.assert_allclose(s.data[0], [0, 0, 0, 1, 1])  # 100 evaluations = 3.03 gradients
     np.testing.assert_allclose(s.performance[0], 1.0)
     rows = db.scorecard_values()
-    assert rows["design.bench_smart_advantage_100"] == pytest.approx(15.0)
-    assert rows["design.bench_smart_advantage_300"] == pytest.approx(15.0)
+    assert rows["design.bench_smart_advantage_100"] == pytest.approx(85.0)
+    assert rows["design.bench_smart_advantage_300"] == pytest.approx(85.0)
     assert rows["design.bench_smart_wins_100"] == pytest.approx(100.0)
     assert rows["design.bench_seconds"] == pytest.approx(s.seconds)
     why = db.off_reasons()
@@ -79,7 +79,7 @@ def test_summary_rows_and_reasons(monkeypatch):
         f"{25 * db.EVALS} candidates at 0.50 s each on 2 processes; the goal needs "
         f"{2 * db.GOAL_SECONDS / (25 * db.EVALS):.3f} s per candidate")
     assert why["design.bench_smart_advantage_100"][0].startswith(
-        "after 100 evaluations NOMAD symmetric reaches a median 80.00 % (80.00-80.00 %)")
+        "after 100 evaluations NOMAD symmetric reaches a median 10.00 % (10.00-10.00 %)")
     assert why["design.bench_smart_wins_100"][0].endswith("seeds won: NOMAD smart 5")
     assert all(label == "design-benchmark" for _, label in why.values())
 

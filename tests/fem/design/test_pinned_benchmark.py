@@ -156,3 +156,18 @@ def test_table_and_verdict_read_the_summary() -> None:
     assert rb.verdict(s, 100).endswith("it has the lowest cost on 2 of 3 seeds")
     assert rb.verdict(s, 50).startswith("does not win on our solver: its median match is "
                                         "40.00 percentage points below")
+
+
+def test_solved_text_counts_the_seeds() -> None:
+    s = _summary(np.full((5, 3, 4), 0.5))
+    solve = np.full((3, 5), np.inf)
+    solve[:, 0] = 1.0
+    solve[1, 3] = 3.0
+    s = rb.Summary(s.methods, s.costs, s.matches, s.f0, solve, s.alphas, s.performance,
+                   s.kappas, s.data, s.seconds)
+    assert rb.solved_text(s) == (
+        f"seeds solved to τ = {rb.TAU:g} within 4 evaluations: NOMAD smart 3 of 3, "
+        "NOMAD symmetric 0 of 3, NOMAD random 0 of 3, DE 1 of 3, CMA-ES 0 of 3; NOMAD smart "
+        "already at the first evaluation (the start)")
+    solve[2, 0] = 2.0
+    assert "first evaluation" not in rb.solved_text(s)
