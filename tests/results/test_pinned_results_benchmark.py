@@ -94,3 +94,30 @@ def test_a_failed_random_start_takes_the_worst_cost(monkeypatch):
     assert s.f0[1] == pytest.approx(np.max([r.costs[0] for r in rs if r.seed == 1
                                             and np.isfinite(r.costs[0])]))
     assert np.isfinite(s.f0).all()
+
+
+def test_profile_grids_and_defaults(monkeypatch, fake_cache):
+    runs = db.runs
+    monkeypatch.setattr(db, "runs", lambda recompute=False: _runs())
+    s = db.summary()
+    assert s.alphas[0] == 1.0 and s.alphas[-1] == 10.0 and np.all(np.diff(s.alphas) > 0)
+    assert s.kappas[0] == 1.0 and np.all(np.diff(s.kappas) > 0)
+    assert s.kappas[-1] * (32 + 1) == pytest.approx(db.EVALS)  # the whole budget, 32 variables
+    monkeypatch.setattr(db, "runs", runs)
+    fake_cache.results["design_bench"] = lambda inputs: _run(inputs["method"], inputs["seed"],
+                                                             0.05)
+    db.scorecard_values()
+    assert fake_cache.calls and not any(c.recompute for c in fake_cache.calls)
+
+
+def test_verdict_on_a_tied_median():
+    """Medians equal (advantage exactly 0) but the smart start lowest on one seed of three:
+    it wins on the median but not on most seeds."""
+    c = np.full((5, 3, 4), 0.5)
+    c[0, :, 3] = [0.1, 0.2, 0.3]
+    c[3, :, 3] = [0.05, 0.2, 0.25]
+    s = db.Summary(tuple(bench.METHODS), c, 100 * (1 - c), c[2, :, 0], np.full((3, 5), np.inf),
+                   np.ones(1), np.zeros((5, 1)), np.ones(1), np.zeros((5, 1)), 1.0)
+    assert s.smart_advantage(4) == 0.0
+    assert db.verdict(s, 4).startswith("wins on the median but not on most seeds: its median "
+                                       "match is 0.00 percentage points above")

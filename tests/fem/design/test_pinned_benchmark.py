@@ -53,7 +53,7 @@ def _check_candidates(calls: list[np.ndarray]) -> None:
     assert np.array_equal(pol, np.round(pol)), "a polarity that is not 0 or 1"
 
 
-@pytest.mark.parametrize("evals", [7, 40])
+@pytest.mark.parametrize("evals", [7, 17, 40])  # 17: one left after a generation of 16
 def test_de_keeps_its_budget_and_goes_down_the_bowl(calls, evals) -> None:
     r = bench.run_de(SPACE, WANTED, seed=3, max_evals=evals, n_jobs=1, log=False)
     assert r.n_distinct == evals == len(calls) and r.stop == "evaluation budget"
@@ -63,8 +63,9 @@ def test_de_keeps_its_budget_and_goes_down_the_bowl(calls, evals) -> None:
 
 
 def test_de_and_cma_reach_the_bottom_with_a_budget_and_are_seeded(calls) -> None:
-    de = bench.run_de(SPACE, WANTED, seed=1, max_evals=800, n_jobs=1, log=False)
+    de = bench.run_de(SPACE, WANTED, seed=1, max_evals=1000, n_jobs=1, log=False)
     assert de.best.cost < 2e-3  # from a Latin-hypercube population of costs about 0.5
+    assert de.stop == "evaluation budget"  # 63 generations: no generation cap before it
     x0 = dsp.make_vector(SPACE, 1.0, 0.5, 3.0e-3, 0.0)
     n = len(calls)
     cma = bench.run_cma(SPACE, WANTED, x0, seed=1, max_evals=600, n_jobs=1, log=False)
@@ -88,10 +89,13 @@ def test_start_of_each_method() -> None:
         bench.run_method("Powell", SPACE, WANTED, 0, 10)
     with pytest.raises(ValueError, match="seed"):
         bench.run_method("DE", SPACE, WANTED, -1, 10)
+    with pytest.raises(ValueError, match="seed"):  # numpy's and cma's seeds are 32-bit
+        bench.run_method("DE", SPACE, WANTED, 2**31 - 1, 10)
 
 
 @pytest.mark.parametrize(("name", "kwargs"), [
-    ("seed", {"seed": -1}), ("max_evals", {"max_evals": 0}), ("n_jobs", {"n_jobs": 0}),
+    ("seed", {"seed": -1}), ("seed", {"seed": 2**31 - 1}), ("max_evals", {"max_evals": 0}),
+    ("n_jobs", {"n_jobs": 0}),
     ("log", {"log": "yes"}), ("wanted", {"wanted": [np.nan, 1.0]})])
 def test_bad_settings_are_refused_before_any_evaluation(calls, name, kwargs) -> None:
     args = {"space": SPACE, "wanted": WANTED, "seed": 0, "max_evals": 5, **kwargs}
@@ -109,6 +113,8 @@ def test_padded_best_so_far() -> None:
                                   [3.0, 1.0, 1.0, 1.0, 1.0])
     np.testing.assert_array_equal(bench.padded(np.array([np.inf, 4.0, 5.0, 1.0]), 3),
                                   [np.inf, 4.0, 4.0])
+    np.testing.assert_array_equal(bench.padded(np.array([3.0, 2.0, 1.0]), 4),
+                                  [3.0, 2.0, 1.0, 1.0])  # padded with the last, the best
     assert np.all(bench.padded(np.array([]), 2) == np.inf)
 
 
