@@ -68,3 +68,17 @@ def test_powell_bookkeeping_time_log_and_budget(fake):
     with pytest.raises(ValueError, match="max_evals"):
         search.run_scipy(SPACE, WANTED, x0, max_evals=10**7 + 1)
     search.run_scipy(SPACE, WANTED, x0, max_evals=10**7, max_seconds=0.05, log=False)
+
+
+def test_the_log_folder_is_made_with_its_parents(monkeypatch, tmp_path, fake):
+    monkeypatch.setattr(search, "LOG_DIR", tmp_path / "new" / "design_evals")
+    search.run_scipy(SPACE, WANTED, symmetric_start(SPACE), max_evals=3)
+    assert len(list((tmp_path / "new" / "design_evals").glob("*.jsonl"))) == 1
+
+
+def test_nomad_reports_its_own_wall_time(fake):
+    pytest.importorskip("PyNomad")
+    t0 = time.perf_counter()
+    res = search.run_nomad(SPACE, WANTED, symmetric_start(SPACE), max_evals=6, n_jobs=1,
+                           log=False)
+    assert 0.0 <= res.seconds <= time.perf_counter() - t0
