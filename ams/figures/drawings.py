@@ -149,17 +149,18 @@ def model_blocks(ax: plt.Axes) -> None:
     """The structure of the drivetrain model (Eq. 5) as four blocks in a row, motor to
     load."""
     ax.set_axis_off()
-    blocks = ["motor\nideal torque source\nT_motor",
-              "crank axle\nJ_motor + J_crank + J_spring\nc_crank, T_spring(θ_motor)",
-              "four-bar (massless)\nω_rocker = r(θ) ω_motor",
-              "rocker\nload J_load, c_load"]
+    blocks = ["motor\nideal torque\nsource T_motor",
+              "crank axle\nJ_motor + J_crank\n+ J_spring, c_crank,\nT_spring(θ_motor)",
+              "four-bar\n(massless)\nω_rocker =\nr(θ) ω_motor",
+              "rocker\nload J_load,\nc_load"]
     xs = [0.11, 0.38, 0.65, 0.89]
-    for x, text in zip(xs, blocks, strict=True):
-        ax.text(x, 0.5, text, ha="center", va="center", fontsize=9,
-                bbox={"boxstyle": "round", "fc": "w", "ec": "0.3"})
-    for x0, x1 in zip(xs[:-1], xs[1:], strict=True):
-        ax.annotate("", (x1 - 0.115, 0.5), (x0 + 0.115, 0.5),
-                    arrowprops={"arrowstyle": "->", "color": "0.3"})
+    texts = [ax.text(x, 0.5, text, ha="center", va="center", fontsize=9,
+                     bbox={"boxstyle": "round", "fc": "w", "ec": "0.3"})
+             for x, text in zip(xs, blocks, strict=True)]
+    for left, right in zip(texts[:-1], texts[1:], strict=True):  # box edge to box edge
+        ax.annotate("", (0.0, 0.5), (1.0, 0.5), xycoords=right, textcoords=left,
+                    arrowprops={"arrowstyle": "->", "color": "0.3", "shrinkA": 2,
+                                "shrinkB": 2})
     ax.set_xlim(0, 1)
     ax.set_ylim(0, 1)
 

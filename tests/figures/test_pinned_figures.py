@@ -260,8 +260,15 @@ def test_model_blocks_layout(ax):
     xs = [t.get_position()[0] for t in blocks]
     assert len(blocks) == 4 and xs == sorted(xs)
     arrows = [t for t in ax.texts if t.get_text() == ""]
-    for x0, x1, a in zip(xs[:-1], xs[1:], arrows, strict=True):
-        assert x0 < a.xyann[0] < a.xy[0] < x1
+    for left, right, a in zip(blocks[:-1], blocks[1:], arrows, strict=True):
+        # from the right edge of a block's box to the left edge of the next one's
+        assert a.anncoords is left and a.xycoords is right
+        assert a.xyann == (1.0, 0.5) and a.xy == (0.0, 0.5)
+    renderer = ax.figure.canvas.get_renderer()
+    ax.figure.canvas.draw()
+    boxes = [t.get_bbox_patch().get_window_extent(renderer) for t in blocks]
+    assert all(a.x1 < b.x0 for a, b in zip(boxes[:-1], boxes[1:], strict=True)), \
+        "the block boxes overlap"
     assert _inside_axes(ax, within="figure") == []
 
 
