@@ -121,3 +121,30 @@ def test_verdict_on_a_tied_median():
     assert s.smart_advantage(4) == 0.0
     assert db.verdict(s, 4).startswith("wins on the median but not on most seeds: its median "
                                        "match is 0.00 percentage points above")
+
+
+def test_rows_read_100_evaluations_and_reasons_count_seed_winners(monkeypatch):
+    rs = _runs()
+    for r in rs:
+        if r.method == "DE":
+            r.costs[100:] = 0.01  # DE overtakes at evaluation 101, on every seed
+        if r.method == "DE" and r.seed == 4:
+            r.costs[99:] = 0.01  # and on seed 4 already at evaluation 100
+    monkeypatch.setattr(db, "runs", lambda recompute=False: rs)
+    assert db.scorecard_values()["design.bench_smart_wins_100"] == pytest.approx(80.0)
+    assert db.off_reasons()["design.bench_smart_wins_100"][0].endswith(
+        "seeds won: NOMAD smart 4, DE 1")
+    asked = []
+    monkeypatch.setattr(db, "runs", lambda recompute=False: asked.append(recompute))
+    db.reproduce()
+    assert asked == [True]
+
+
+def test_verdict_needs_more_than_half_the_seeds():
+    c = np.full((5, 4, 4), 0.5)
+    c[0, :, 3] = [0.1, 0.1, 0.3, 0.3]  # NOMAD smart: median 0.2
+    c[3, :, 3] = [0.2, 0.2, 0.2, 0.2]  # DE: median 0.2, lower on seeds 2 and 3
+    s = db.Summary(tuple(bench.METHODS), c, 100 * (1 - c), c[2, :, 0], np.full((4, 5), np.inf),
+                   np.ones(1), np.zeros((5, 1)), np.ones(1), np.zeros((5, 1)), 1.0)
+    assert s.smart_wins(4) == 0.5
+    assert db.verdict(s, 4).startswith("wins on the median but not on most seeds")
