@@ -8,41 +8,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from fake_design import CONT, HI, LO, SPACE, TARGET, WANTED, X0, bowl, install
 
 from ams.fem.design import search
 from ams.fem.design import space as dsp
-from ams.fem.design.cost import DesignProblem, Evaluation
-from ams.fem.materials import linear_iron
-
-SPACE = dsp.DesignSpace(n_magnets=2, iron=linear_iron(1000.0))
-LO, HI = SPACE.bounds()
-CONT = np.array([k == "R" for k in SPACE.kinds()])
-X0 = dsp.make_vector(SPACE, 1.0, 0.5, 3.0e-3, 0.0)
-TARGET = dsp.make_vector(SPACE, 1.0, [[0.6, 0.7], [0.4, 0.55]], [[2e-3, 4e-3], [5e-3, 3e-3]],
-                         [[0.1, -0.1], [0.05, 0.0]])
-WANTED = np.sin(2 * np.arange(8) * np.pi / 4)
-
-
-def bowl(x: np.ndarray) -> float:
-    z = (np.asarray(x)[CONT] - TARGET[CONT]) / (HI[CONT] - LO[CONT])
-    return float(np.sum(z**2))
+from ams.fem.design.cost import DesignProblem
 
 
 @pytest.fixture
 def calls(monkeypatch, tmp_path) -> list[np.ndarray]:
-    seen: list[np.ndarray] = []
-
-    def fake(problem: DesignProblem, x: np.ndarray) -> Evaluation:
-        seen.append(np.array(x))
-        x = tuple(map(float, x))
-        if max(x[1::4]) > 0.9:  # any coverage above 0.9: refused
-            return Evaluation(x, np.inf, np.nan, np.nan, (), "too wide", 0.25)
-        c = bowl(np.array(x))
-        return Evaluation(x, c, 100.0 * (1 - c), 0.05, (0.0, 1.0), "", 0.5, 1e-6, c)
-
-    monkeypatch.setattr(search, "evaluate_in", fake)
-    monkeypatch.setattr(search, "LOG_DIR", tmp_path)
-    return seen
+    return install(monkeypatch, tmp_path, too_wide=0.9)  # any coverage above 0.9: refused
 
 
 def test_evaluator_counts_history_and_log(calls) -> None:
